@@ -1,0 +1,87 @@
+#pragma once
+/// \file skeleton.h
+/// \brief The curve-skeleton model shared by every later stage.
+/// \ingroup skeleton
+///
+/// A skeleton is an undirected graph embedded in 3D. Each node carries a
+/// position, a radius (local breadth of the shape: mean distance from the node
+/// to the surface vertices mapped to it) and a kind derived from its degree.
+/// Loops are allowed (a genus-g shape has g independent cycles). Every input
+/// vertex (file order) is mapped to one node.
+
+#include <Eigen/Core>
+#include <array>
+#include <string>
+#include <vector>
+
+#include "symcorr/core/mesh.h"
+
+namespace symcorr {
+
+/// Node kind, from the node degree.
+enum class NodeKind {
+  End,       ///< degree 1 (or an isolated node, degree 0)
+  Junction,  ///< degree >= 3
+  Regular    ///< degree 2
+};
+
+/// "end" | "junction" | "regular".
+const char* node_kind_name(NodeKind kind);
+/// Inverse of `node_kind_name`. \throw InvalidInputError on an unknown name.
+NodeKind node_kind_from_name(const std::string& name);
+
+/// Curve skeleton of one mesh.
+struct Skeleton {
+  RowMatrixX3d positions;                  ///< #N×3 node positions
+  Eigen::VectorXd radius;                  ///< #N local breadth (mesh units)
+  std::vector<NodeKind> kind;              ///< #N node kinds (see `update_node_kinds`)
+  std::vector<std::array<int, 2>> edges;   ///< undirected edges (i < j), no duplicates, no self loops
+  std::vector<int> vertex_node;            ///< #V of the mesh: node of each input vertex (file order)
+  std::vector<int> node_component;         ///< #N mesh component each node was extracted from (0 if unknown)
+  std::vector<bool> edge_is_joint;         ///< #E true for edges added to join components' skeletons
+
+  int n_nodes() const { return static_cast<int>(positions.rows()); }
+  int n_edges() const { return static_cast<int>(edges.size()); }
+};
+
+/// Adjacency lists of the skeleton graph (sorted neighbour ids).
+std::vector<std::vector<int>> skeleton_adjacency(const Skeleton& skel);
+
+/// Node degrees.
+std::vector<int> skeleton_degrees(const Skeleton& skel);
+
+/// Recompute `kind` from the degrees: 0 or 1 = End, 2 = Regular, >= 3 = Junction.
+void update_node_kinds(Skeleton& skel);
+
+/// Number of independent cycles of the graph (E - N + connected components).
+int skeleton_cycle_count(const Skeleton& skel);
+
+/// Number of connected components of the skeleton graph.
+int skeleton_component_count(const Skeleton& skel);
+
+/// Edge length (Euclidean distance between its end nodes).
+double skeleton_edge_length(const Skeleton& skel, int e);
+
+/// \brief Check internal consistency (sizes, index ranges, finite values, no
+/// duplicate or self-loop edges) against a mesh with `n_mesh_vertices` vertices
+/// (pass -1 to skip the vertex map size check).
+/// \throw InvalidInputError describing the first problem found.
+void validate_skeleton(const Skeleton& skel, int n_mesh_vertices = -1);
+
+/// \brief Normalize an edited skeleton: drop self loops and duplicate edges,
+/// sort edge ends, fill missing per-node/per-edge arrays with defaults and
+/// recompute kinds.
+void normalize_skeleton(Skeleton& skel);
+
+/// \brief Recompute the vertex→node map and radii of `skel` for `mesh` after the
+/// nodes were edited. Each vertex goes to the nearest node measured as the
+/// distance to the skeleton's edges (a vertex is attached to the closer end of
+/// its closest edge segment); radius = mean distance of a node's vertices, and
+/// nodes without vertices take the mean radius of their graph neighbours.
+/// \throw InvalidInputError when the skeleton has no nodes.
+void remap_skeleton_to_mesh(Skeleton& skel, const TriangleMesh& mesh);
+
+/// \brief Recompute radii from the current `vertex_node` map.
+void update_node_radii(Skeleton& skel, const TriangleMesh& mesh);
+
+}  // namespace symcorr
