@@ -1,2 +1,10 @@
-#include <pybind11/pybind11.h>
-PYBIND11_MODULE(_native, m) { m.doc() = "symcorr native core"; }
+// The `symcorr._native` extension module: one PYBIND11_MODULE calling bind_<stage>().
+#include "bindings.h"
+
+PYBIND11_MODULE(_native, m) {
+  m.doc() = "symcorr native core (C++): mesh I/O, skeletons, geodesics";
+  symcorr::python::bind_core(m);
+  symcorr::python::bind_io(m);
+  symcorr::python::bind_skeleton(m);
+  symcorr::python::bind_geodesics(m);
+}

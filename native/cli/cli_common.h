@@ -1,0 +1,58 @@
+#pragma once
+// Shared helpers of the `symcorr` command-line tool: argument parsing,
+// exit codes, verbose logging.
+#include <functional>
+#include <map>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "symcorr/core/timer.h"
+
+namespace symcorr::cli {
+
+/// Exit codes (documented in docs/cli.md).
+enum ExitCode {
+  kOk = 0,             ///< success
+  kUsage = 1,          ///< bad command line
+  kBadInput = 2,       ///< input file missing, unreadable or invalid
+  kProcessing = 3,     ///< a stage failed on valid input (topology, solver)
+  kInternal = 4        ///< unexpected internal error
+};
+
+/// Thrown for command-line mistakes; printed with the command's usage hint.
+struct UsageError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Minimal parser: positional arguments plus `--flag`, `--key value`, `-k value`.
+class Args {
+ public:
+  /// `with_value` lists options that take a value (long and short spellings).
+  Args(int argc, char** argv, int first, const std::vector<std::string>& with_value,
+       const std::vector<std::string>& flags);
+  const std::vector<std::string>& positional() const { return positional_; }
+  bool has(const std::string& name) const { return values_.count(name) > 0; }
+  std::string get(const std::string& name, const std::string& fallback = "") const;
+  double get_double(const std::string& name, double fallback) const;
+  int get_int(const std::string& name, int fallback) const;
+
+ private:
+  std::vector<std::string> positional_;
+  std::map<std::string, std::string> values_;
+};
+
+/// Prints "[symcorr] message" to stderr when verbose.
+void log(bool verbose, const std::string& message);
+
+/// Formats stage timings as an aligned table.
+std::string format_timings(const StageTimings& t);
+
+/// Runs `body`, mapping symcorr exceptions to exit codes and one-line messages.
+int run_guarded(const std::string& command, const std::function<int()>& body);
+
+int cmd_skeleton(int argc, char** argv);
+int cmd_info(int argc, char** argv);
+int cmd_demo(int argc, char** argv);
+
+}  // namespace symcorr::cli

@@ -1,0 +1,169 @@
+#pragma once
+/// \file heat_method.h
+/// \brief Geodesic distance on triangle soups by the heat method
+/// (K. Crane, C. Weischedel, M. Wardetzky, "Geodesics in Heat", ACM TOG 2013).
+/// \ingroup geodesics
+///
+/// The solver factors two sparse SPD systems once per mesh and then answers
+/// single-source, multi-source and batched ("one column per source") distance
+/// queries with back-substitutions only:
+///
+/// 1. heat:    (M + t·L) u = M·δ_S                (one implicit Euler step)
+/// 2. field:   X = −∇u / |∇u|                     (per face)
+/// 3. Poisson: L φ = Gᵀ·A·X                       (φ ≈ geodesic distance + const)
+///
+/// L is the positive-semidefinite cotan Laplacian, M the lumped barycentric
+/// vertex areas (one third of each incident face area), G the per-face
+/// gradient, A the face areas and t = `time_factor`·h² with h the mean edge
+/// length.
+///
+/// **Robustness.** The input is a triangle soup. Faces with a repeated index or
+/// area ≤ `kDegenerateAreaTolerance`·diag² (diag = bounding-box diagonal) are
+/// skipped. Near-degenerate faces are tamed by bounding the cotangents: the
+/// face area used in the cotangent/gradient denominators is raised to at least
+/// l_max²/(2·`max_cotangent`), which scales the face's three cotangents by the
+/// same factor (so every |cot| ≤ `max_cotangent` and each face's stiffness
+/// matrix stays positive semidefinite). Vertices that belong to no kept face
+/// get distance +∞, and so do all vertices of a component (faces sharing a
+/// vertex) that contains no source.
+///
+/// **Poisson gauge.** L is singular (constants per component). Instead of a
+/// diagonal regularization the Poisson system pins one vertex per component
+/// (the smallest vertex index of the component, φ = 0 there), which leaves an
+/// exactly SPD system; the result is then shifted per component so that the
+/// minimum over that component's sources is 0, and negative values are
+/// clamped to 0.
+
+#include <Eigen/Core>
+#include <Eigen/SparseCholesky>
+#include <Eigen/SparseCore>
+#include <vector>
+
+#include "symcorr/core/mesh.h"
+
+namespace symcorr {
+
+/// Boundary condition of the heat step on open meshes (no effect on closed ones).
+enum class HeatBoundary {
+  Neumann,    ///< zero normal derivative (natural condition): smooth, but isolines bend towards the boundary
+  Dirichlet,  ///< u = 0 on the boundary (except at boundary sources, which keep u = 1): isolines meet the boundary orthogonally
+  Average     ///< mean of the Neumann and Dirichlet heat solutions (recommended by Crane et al.; default)
+};
+
+/// Options of `HeatMethodSolver`.
+struct HeatMethodOptions {
+  double time_factor = 1.0;                      ///< m in t = m·h² (h = mean edge length); larger is smoother, must be > 0
+  HeatBoundary boundary = HeatBoundary::Average; ///< heat-step boundary condition on open meshes
+  double max_cotangent = 1e5;                    ///< bound on |cot| of near-degenerate faces (see file comment), must be > 0
+  int num_threads = 0;                           ///< threads used by `distances()` to split its columns; 0 = hardware concurrency, 1 = serial
+};
+
+/// \brief Heat-method geodesic distance solver on a `TriangleMesh`.
+///
+/// Construction assembles and factors (Eigen::SimplicialLDLT) the heat system
+/// (once for Neumann, once more for Dirichlet when the mesh has a boundary and
+/// the boundary mode needs it) and the pinned Poisson system. All queries are
+/// `const` and thread-safe. Distances are in mesh units and indexed like
+/// `mesh.V` (file order).
+class HeatMethodSolver {
+ public:
+  /// \brief Assemble and factor the operators of `mesh`.
+  /// @param mesh  triangle soup (#V×3 positions, #F×3 indices); it is copied.
+  /// @param opts  solver options.
+  /// \throw InvalidInputError when a face index is out of range, a vertex used
+  ///        by a face has a non-finite coordinate, every face is degenerate, or
+  ///        an option is out of range.
+  /// \throw SolverError when a factorization fails.
+  explicit HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOptions& opts = {});
+
+  /// \brief Geodesic distance from the nearest of several sources.
+  /// @param sources  vertex indices (duplicates are allowed; must not be empty).
+  /// @return #V distances: 0 at the sources (after the per-component shift), +∞
+  ///         in components without a source and at unreferenced vertices. A
+  ///         source that is itself unreferenced gets 0 and influences nothing else.
+  /// \throw InvalidInputError when `sources` is empty or an index is out of [0, #V).
+  /// \throw SolverError when the solve produces non-finite values.
+  Eigen::VectorXd distance(const std::vector<int>& sources) const;
+
+  /// \brief Geodesic distance from one source vertex; same as `distance({source})`.
+  /// \throw InvalidInputError when `source` is out of [0, #V).
+  Eigen::VectorXd distance(int source) const;
+
+  /// \brief Batched single-source distances (the hot path).
+  /// @param sources  k vertex indices (may be empty).
+  /// @return #V×k matrix; column j is `distance(sources[j])`. Columns are solved
+  ///         as blocks of right-hand sides, split over `num_threads` threads.
+  /// \throw InvalidInputError when an index is out of [0, #V).
+  /// \throw SolverError when a solve produces non-finite values.
+  Eigen::MatrixXd distances(const std::vector<int>& sources) const;
+
+  /// \brief Per-face gradient of a piecewise-linear vertex function.
+  /// @param scalar  #V values (only vertices of kept faces are read).
+  /// @return #F×3 gradients (exact for the linear interpolant, true face areas;
+  ///         zero rows on skipped faces).
+  /// \throw InvalidInputError when `scalar` does not have #V entries.
+  Eigen::MatrixX3d face_gradients(const Eigen::VectorXd& scalar) const;
+
+  /// \brief Unit face normals following the face winding (right-hand rule:
+  /// (p1−p0)×(p2−p0)); #F×3, zero rows on skipped faces.
+  Eigen::MatrixX3d face_normals() const;
+
+  /// Heat time step t = time_factor·h².
+  double time_step() const { return t_; }
+  /// Mean length h of the unique edges of the kept faces.
+  double mean_edge_length() const { return h_; }
+  /// True when some kept edge is used by exactly one kept face.
+  bool has_boundary() const { return !boundary_compact_.empty(); }
+  /// Number of faces skipped as degenerate.
+  int n_skipped_faces() const { return n_skipped_; }
+  /// Number of face components (faces sharing a vertex) among the kept faces.
+  int n_components() const { return n_comp_; }
+  /// #F: true for the faces used in the operators.
+  const std::vector<bool>& kept_faces() const { return kept_; }
+  /// #V: component of each vertex, −1 for vertices in no kept face.
+  const std::vector<int>& vertex_components() const { return vertex_comp_; }
+  /// The options in use.
+  const HeatMethodOptions& options() const { return opts_; }
+
+ private:
+  using SpMat = Eigen::SparseMatrix<double>;
+  using LDLT = Eigen::SimplicialLDLT<SpMat>;
+
+  void check_source(int s) const;
+  /// Solve one column per entry of `groups` (each entry a set of sources) into
+  /// `out` (#V×groups.size()). Serial; indices already checked.
+  void solve_block(const std::vector<std::vector<int>>& groups, Eigen::Ref<Eigen::MatrixXd> out) const;
+
+  HeatMethodOptions opts_;
+  RowMatrixX3d V_;
+  RowMatrixX3i F_;
+  int nv_ = 0;                       // #V of the input
+  int n_act_ = 0;                    // vertices in kept faces
+  int n_comp_ = 0;
+  int n_skipped_ = 0;
+  double h_ = 0.0, t_ = 0.0;
+  std::vector<bool> kept_;           // #F
+  std::vector<int> vertex_comp_;     // #V, -1 inactive
+  std::vector<int> compact_;         // #V -> compact id or -1
+  std::vector<int> active_;          // compact -> mesh vertex
+  std::vector<int> comp_of_compact_; // compact -> component
+
+  // Kept faces: compact corner ids, gradient basis vectors (N×e_k / 2A') and weight A'.
+  std::vector<Eigen::Vector3i> kf_;
+  std::vector<Eigen::Matrix3d> kgrad_;  // columns = gradient of the hat function of corner k
+  std::vector<double> kweight_;
+
+  Eigen::VectorXd mass_;             // compact lumped areas
+  SpMat heat_;                       // M + tL (compact, full symmetric storage)
+  LDLT heat_neumann_;
+  bool use_neumann_ = true, use_dirichlet_ = false;
+  std::vector<int> boundary_compact_;   // compact ids of boundary vertices
+  std::vector<int> interior_of_compact_; // compact -> interior index or -1 (boundary)
+  std::vector<int> interior_;            // interior index -> compact
+  LDLT heat_dirichlet_;
+  std::vector<int> poisson_of_compact_;  // compact -> poisson index or -1 (pinned)
+  std::vector<int> poisson_;             // poisson index -> compact
+  LDLT poisson_ldlt_;
+};
+
+}  // namespace symcorr

@@ -1,0 +1,25 @@
+#pragma once
+// Shared declarations of the pybind11 binding files (one bind_<stage>.cpp per stage).
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "symcorr/core/exceptions.h"
+#include "symcorr/core/mesh.h"
+
+namespace symcorr::python {
+
+namespace py = pybind11;
+
+/// Builds a TriangleMesh from numpy arrays (V: n×3 float, F: m×3 or m×k int),
+/// raising ValueError (InvalidInputError) on wrong shapes.
+TriangleMesh mesh_from_arrays(const py::object& vertices, const py::object& faces);
+
+void bind_core(py::module_& m);
+void bind_io(py::module_& m);
+void bind_skeleton(py::module_& m);
+void bind_geodesics(py::module_& m);
+
+}  // namespace symcorr::python

@@ -1,0 +1,412 @@
+#include "symcorr/geodesics/heat_method.h"
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <sstream>
+#include <thread>
+
+#include "symcorr/core/exceptions.h"
+#include "symcorr/core/topology.h"
+#include "symcorr/io/validate_mesh.h"
+
+namespace symcorr {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+// Right-hand-side columns solved together (bounds the workspace per thread).
+constexpr int kBlockColumns = 32;
+
+const char* info_name(Eigen::ComputationInfo info) {
+  switch (info) {
+    case Eigen::Success: return "success";
+    case Eigen::NumericalIssue: return "numerical issue (matrix not positive definite)";
+    case Eigen::NoConvergence: return "no convergence";
+    case Eigen::InvalidInput: return "invalid input";
+  }
+  return "unknown";
+}
+
+void factor_or_throw(Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& ldlt,
+                     const Eigen::SparseMatrix<double>& A, const char* what) {
+  ldlt.compute(A);
+  if (ldlt.info() != Eigen::Success) {
+    std::ostringstream os;
+    os << "heat method: factorization of the " << what << " system (" << A.rows() << "x" << A.cols()
+       << ") failed: " << info_name(ldlt.info());
+    throw SolverError(os.str());
+  }
+  // LDLT does not fail on indefinite input; SPD systems must have a positive diagonal D.
+  const Eigen::VectorXd d = ldlt.vectorD();
+  if (d.size() > 0 && !(d.minCoeff() > 0.0 && d.allFinite())) {
+    std::ostringstream os;
+    os << "heat method: the " << what << " system (" << A.rows() << "x" << A.cols()
+       << ") is not positive definite (min pivot " << d.minCoeff() << ")";
+    throw SolverError(os.str());
+  }
+}
+
+}  // namespace
+
+HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOptions& opts)
+    : opts_(opts), V_(mesh.V), F_(mesh.F) {
+  if (!(opts.time_factor > 0.0) || !std::isfinite(opts.time_factor))
+    throw InvalidInputError("heat method: time_factor must be a positive finite number");
+  if (!(opts.max_cotangent > 0.0) || !std::isfinite(opts.max_cotangent))
+    throw InvalidInputError("heat method: max_cotangent must be a positive finite number");
+  if (opts.num_threads < 0) throw InvalidInputError("heat method: num_threads must be >= 0");
+  nv_ = mesh.n_vertices();
+  const int nf = mesh.n_faces();
+  if (nf == 0) throw InvalidInputError("heat method: the mesh has no faces");
+
+  // --- validation: indices in range, referenced coordinates finite.
+  for (int f = 0; f < nf; ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int v = F_(f, k);
+      if (v < 0 || v >= nv_) {
+        std::ostringstream os;
+        os << "heat method: face " << f << " refers to vertex " << v << " but the mesh has " << nv_
+           << " vertices";
+        throw InvalidInputError(os.str());
+      }
+      if (!V_.row(v).allFinite()) {
+        std::ostringstream os;
+        os << "heat method: vertex " << v << " (used by face " << f << ") has a non-finite coordinate";
+        throw InvalidInputError(os.str());
+      }
+    }
+
+  // --- degenerate faces and components.
+  const double diag = bounding_box_diagonal(mesh);
+  const double eps_area = kDegenerateAreaTolerance * diag * diag;
+  kept_.assign(nf, false);
+  for (int f = 0; f < nf; ++f) {
+    kept_[f] = !is_degenerate_face(mesh, f, eps_area);
+    if (!kept_[f]) ++n_skipped_;
+  }
+  if (n_skipped_ == nf)
+    throw InvalidInputError("heat method: all " + std::to_string(nf) + " faces are degenerate");
+  const FaceComponents comps = face_components(mesh, kept_);
+  n_comp_ = comps.count;
+  vertex_comp_ = comps.vertex_component;
+
+  compact_.assign(nv_, -1);
+  for (int v = 0; v < nv_; ++v)
+    if (vertex_comp_[v] >= 0) {
+      compact_[v] = n_act_++;
+      active_.push_back(v);
+      comp_of_compact_.push_back(vertex_comp_[v]);
+    }
+
+  // --- mean edge length and boundary vertices (edges used by exactly one kept face).
+  const std::vector<EdgeUse> edges = edge_uses(mesh, kept_);
+  double len_sum = 0.0;
+  std::vector<bool> is_boundary(n_act_, false);
+  for (const EdgeUse& e : edges) {
+    len_sum += (V_.row(e.a) - V_.row(e.b)).norm();
+    if (e.faces == 1) is_boundary[compact_[e.a]] = is_boundary[compact_[e.b]] = true;
+  }
+  h_ = len_sum / static_cast<double>(edges.size());
+  t_ = opts.time_factor * h_ * h_;
+  for (int c = 0; c < n_act_; ++c)
+    if (is_boundary[c]) boundary_compact_.push_back(c);
+
+  // --- per-face geometry, Laplacian L = Gᵀ·A'·G and lumped mass.
+  const int nkept = nf - n_skipped_;
+  kf_.reserve(nkept);
+  kgrad_.reserve(nkept);
+  kweight_.reserve(nkept);
+  mass_.setZero(n_act_);
+  std::vector<Eigen::Triplet<double>> lt;
+  lt.reserve(9 * static_cast<size_t>(nkept));
+  for (int f = 0; f < nf; ++f) {
+    if (!kept_[f]) continue;
+    Eigen::Vector3d p[3];
+    Eigen::Vector3i c;
+    for (int k = 0; k < 3; ++k) {
+      p[k] = V_.row(F_(f, k)).transpose();
+      c[k] = compact_[F_(f, k)];
+    }
+    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double area = 0.5 * n.norm();
+    const Eigen::Vector3d N = n / n.norm();
+    Eigen::Vector3d e[3];
+    double lmax2 = 0.0;
+    for (int k = 0; k < 3; ++k) {
+      e[k] = p[(k + 2) % 3] - p[(k + 1) % 3];  // edge opposite corner k, counter-clockwise
+      lmax2 = std::max(lmax2, e[k].squaredNorm());
+    }
+    // Raising the area in the denominators scales all three cotangents alike,
+    // bounding |cot| by max_cotangent while keeping the face stiffness PSD.
+    const double weight = std::max(area, lmax2 / (2.0 * opts.max_cotangent));
+    Eigen::Matrix3d g;
+    for (int k = 0; k < 3; ++k) g.col(k) = N.cross(e[k]) / (2.0 * weight);
+    const Eigen::Matrix3d local = weight * (g.transpose() * g);
+    for (int i = 0; i < 3; ++i) {
+      mass_[c[i]] += area / 3.0;
+      for (int j = 0; j < 3; ++j) lt.emplace_back(c[i], c[j], local(i, j));
+    }
+    kf_.push_back(c);
+    kgrad_.push_back(g);
+    kweight_.push_back(weight);
+  }
+  SpMat L(n_act_, n_act_);
+  L.setFromTriplets(lt.begin(), lt.end());
+  lt.clear();
+  lt.shrink_to_fit();
+
+  heat_ = t_ * L;
+  for (int c = 0; c < n_act_; ++c) heat_.coeffRef(c, c) += mass_[c];
+  heat_.makeCompressed();
+
+  // --- heat factorizations.
+  const bool boundary = has_boundary();
+  use_neumann_ = !boundary || opts.boundary != HeatBoundary::Dirichlet;
+  use_dirichlet_ = boundary && opts.boundary != HeatBoundary::Neumann;
+  if (use_neumann_) factor_or_throw(heat_neumann_, heat_, "heat (Neumann)");
+  if (use_dirichlet_) {
+    interior_of_compact_.assign(n_act_, -1);
+    for (int c = 0; c < n_act_; ++c)
+      if (!is_boundary[c]) {
+        interior_of_compact_[c] = static_cast<int>(interior_.size());
+        interior_.push_back(c);
+      }
+    if (!interior_.empty()) {
+      std::vector<Eigen::Triplet<double>> dt;
+      dt.reserve(heat_.nonZeros());
+      for (int col = 0; col < heat_.outerSize(); ++col)
+        for (SpMat::InnerIterator it(heat_, col); it; ++it) {
+          const int r = interior_of_compact_[it.row()], cc = interior_of_compact_[it.col()];
+          if (r >= 0 && cc >= 0) dt.emplace_back(r, cc, it.value());
+        }
+      const int ni = static_cast<int>(interior_.size());
+      SpMat D(ni, ni);
+      D.setFromTriplets(dt.begin(), dt.end());
+      factor_or_throw(heat_dirichlet_, D, "heat (Dirichlet)");
+    }
+  }
+
+  // --- Poisson system: L with one pinned vertex (smallest index) per component.
+  std::vector<bool> pinned_comp(n_comp_, false);
+  poisson_of_compact_.assign(n_act_, -1);
+  for (int c = 0; c < n_act_; ++c) {
+    const int comp = comp_of_compact_[c];
+    if (!pinned_comp[comp]) {
+      pinned_comp[comp] = true;  // compact ids follow vertex order: first seen = smallest index
+      continue;
+    }
+    poisson_of_compact_[c] = static_cast<int>(poisson_.size());
+    poisson_.push_back(c);
+  }
+  {
+    std::vector<Eigen::Triplet<double>> pt;
+    pt.reserve(L.nonZeros());
+    for (int col = 0; col < L.outerSize(); ++col)
+      for (SpMat::InnerIterator it(L, col); it; ++it) {
+        const int r = poisson_of_compact_[it.row()], cc = poisson_of_compact_[it.col()];
+        if (r >= 0 && cc >= 0) pt.emplace_back(r, cc, it.value());
+      }
+    const int np = static_cast<int>(poisson_.size());
+    SpMat P(np, np);
+    P.setFromTriplets(pt.begin(), pt.end());
+    factor_or_throw(poisson_ldlt_, P, "Poisson");
+  }
+}
+
+void HeatMethodSolver::check_source(int s) const {
+  if (s < 0 || s >= nv_) {
+    std::ostringstream os;
+    os << "heat method: source vertex " << s << " is out of range [0, " << nv_ << ")";
+    throw InvalidInputError(os.str());
+  }
+}
+
+void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups,
+                                   Eigen::Ref<Eigen::MatrixXd> out) const {
+  const int k = static_cast<int>(groups.size());
+  if (k == 0) return;
+  const bool avg = use_neumann_ && use_dirichlet_;
+
+  // 1. heat right-hand side M·δ (δ = 1 at the sources).
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_act_, k);
+  for (int j = 0; j < k; ++j)
+    for (int s : groups[j]) {
+      const int c = compact_[s];
+      if (c >= 0) rhs(c, j) = mass_[c];
+    }
+
+  // 2. heat step.
+  Eigen::MatrixXd u;
+  if (use_neumann_) u = heat_neumann_.solve(rhs);
+  if (use_dirichlet_) {
+    // Boundary values are held at the initial condition: 1 at boundary sources, 0 elsewhere;
+    // the known boundary values move to the right-hand side of the interior system.
+    Eigen::MatrixXd ud = Eigen::MatrixXd::Zero(n_act_, k);
+    const int ni = static_cast<int>(interior_.size());
+    Eigen::MatrixXd b(ni, k);
+    for (int i = 0; i < ni; ++i) b.row(i) = rhs.row(interior_[i]);
+    for (int j = 0; j < k; ++j)
+      for (int s : groups[j]) {
+        const int c = compact_[s];
+        if (c < 0 || interior_of_compact_[c] >= 0 || ud(c, j) == 1.0) continue;  // not boundary, or duplicate
+        ud(c, j) = 1.0;
+        for (SpMat::InnerIterator it(heat_, c); it; ++it) {
+          const int r = interior_of_compact_[it.row()];
+          if (r >= 0) b(r, j) -= it.value();
+        }
+      }
+    if (ni > 0) {
+      const Eigen::MatrixXd x = heat_dirichlet_.solve(b);
+      for (int i = 0; i < ni; ++i) ud.row(interior_[i]) = x.row(i);
+    }
+    if (avg)
+      u = 0.5 * (u + ud);
+    else
+      u = std::move(ud);
+  }
+
+  // 3. normalized negative gradient per face, 4. its divergence Gᵀ·A'·X.
+  Eigen::MatrixXd div = Eigen::MatrixXd::Zero(n_act_, k);
+  const size_t nk = kf_.size();
+  for (int j = 0; j < k; ++j) {
+    const double* uj = u.col(j).data();
+    double* dj = div.col(j).data();
+    for (size_t f = 0; f < nk; ++f) {
+      const Eigen::Vector3i& c = kf_[f];
+      const Eigen::Matrix3d& g = kgrad_[f];
+      const Eigen::Vector3d grad = g * Eigen::Vector3d(uj[c[0]], uj[c[1]], uj[c[2]]);
+      const double norm = grad.norm();
+      if (!(norm > 0.0) || !std::isfinite(norm)) continue;
+      const Eigen::Vector3d x = (-kweight_[f] / norm) * grad;
+      const Eigen::Vector3d d = g.transpose() * x;
+      dj[c[0]] += d[0];
+      dj[c[1]] += d[1];
+      dj[c[2]] += d[2];
+    }
+  }
+
+  // 5. Poisson solve (pinned vertices keep φ = 0).
+  const int np = static_cast<int>(poisson_.size());
+  Eigen::MatrixXd bp(np, k);
+  for (int i = 0; i < np; ++i) bp.row(i) = div.row(poisson_[i]);
+  const Eigen::MatrixXd phi_p = poisson_ldlt_.solve(bp);
+
+  // 6. per-component shift, clamp, scatter to mesh numbering.
+  std::vector<double> shift(n_comp_);
+  std::vector<double> phi(n_act_);
+  for (int j = 0; j < k; ++j) {
+    std::fill(phi.begin(), phi.end(), 0.0);
+    for (int i = 0; i < np; ++i) phi[poisson_[i]] = phi_p(i, j);
+    std::fill(shift.begin(), shift.end(), kInf);
+    for (int s : groups[j]) {
+      const int c = compact_[s];
+      if (c >= 0) shift[comp_of_compact_[c]] = std::min(shift[comp_of_compact_[c]], phi[c]);
+    }
+    auto col = out.col(j);
+    col.setConstant(kInf);
+    for (int c = 0; c < n_act_; ++c) {
+      const double sh = shift[comp_of_compact_[c]];
+      if (sh == kInf) continue;
+      const double d = phi[c] - sh;
+      if (!std::isfinite(d))
+        throw SolverError("heat method: the Poisson solve produced a non-finite distance");
+      col[active_[c]] = std::max(d, 0.0);
+    }
+    for (int s : groups[j])
+      if (compact_[s] < 0) col[s] = 0.0;  // isolated source: only itself
+  }
+}
+
+Eigen::VectorXd HeatMethodSolver::distance(const std::vector<int>& sources) const {
+  if (sources.empty()) throw InvalidInputError("heat method: no source vertex given");
+  for (int s : sources) check_source(s);
+  Eigen::MatrixXd out(nv_, 1);
+  solve_block({sources}, out);
+  return out.col(0);
+}
+
+Eigen::VectorXd HeatMethodSolver::distance(int source) const {
+  return distance(std::vector<int>{source});
+}
+
+Eigen::MatrixXd HeatMethodSolver::distances(const std::vector<int>& sources) const {
+  for (int s : sources) check_source(s);
+  const int k = static_cast<int>(sources.size());
+  Eigen::MatrixXd out(nv_, k);
+  if (k == 0) return out;
+
+  int threads = opts_.num_threads;
+  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  threads = std::min(threads, k);
+
+  // Each worker solves a contiguous range of columns in blocks of kBlockColumns.
+  auto work = [&](int begin, int end) {
+    std::vector<std::vector<int>> groups;
+    for (int b = begin; b < end; b += kBlockColumns) {
+      const int e = std::min(end, b + kBlockColumns);
+      groups.clear();
+      for (int j = b; j < e; ++j) groups.push_back({sources[j]});
+      solve_block(groups, out.middleCols(b, e - b));
+    }
+  };
+  if (threads <= 1) {
+    work(0, k);
+    return out;
+  }
+  std::vector<std::exception_ptr> errors(threads);
+  std::vector<std::thread> pool;
+  pool.reserve(threads);
+  for (int t = 0; t < threads; ++t) {
+    const int begin = static_cast<int>(static_cast<long long>(k) * t / threads);
+    const int end = static_cast<int>(static_cast<long long>(k) * (t + 1) / threads);
+    pool.emplace_back([&, t, begin, end] {
+      try {
+        work(begin, end);
+      } catch (...) {
+        errors[t] = std::current_exception();
+      }
+    });
+  }
+  for (auto& th : pool) th.join();
+  for (auto& e : errors)
+    if (e) std::rethrow_exception(e);
+  return out;
+}
+
+Eigen::MatrixX3d HeatMethodSolver::face_gradients(const Eigen::VectorXd& scalar) const {
+  if (scalar.size() != nv_) {
+    std::ostringstream os;
+    os << "heat method: face_gradients expects " << nv_ << " vertex values, got " << scalar.size();
+    throw InvalidInputError(os.str());
+  }
+  const int nf = static_cast<int>(F_.rows());
+  Eigen::MatrixX3d G = Eigen::MatrixX3d::Zero(nf, 3);
+  for (int f = 0; f < nf; ++f) {
+    if (!kept_[f]) continue;
+    Eigen::Vector3d p[3];
+    for (int k = 0; k < 3; ++k) p[k] = V_.row(F_(f, k)).transpose();
+    const Eigen::Vector3d n = (p[1] - p[0]).cross(p[2] - p[0]);
+    const double n2 = n.squaredNorm();  // (2A)²
+    Eigen::Vector3d g = Eigen::Vector3d::Zero();
+    // ∇φ_k = N×e_k / (2A) = n×e_k / (2A)²
+    for (int k = 0; k < 3; ++k) g += scalar[F_(f, k)] * n.cross(p[(k + 2) % 3] - p[(k + 1) % 3]);
+    G.row(f) = (g / n2).transpose();
+  }
+  return G;
+}
+
+Eigen::MatrixX3d HeatMethodSolver::face_normals() const {
+  const int nf = static_cast<int>(F_.rows());
+  Eigen::MatrixX3d N = Eigen::MatrixX3d::Zero(nf, 3);
+  for (int f = 0; f < nf; ++f) {
+    if (!kept_[f]) continue;
+    const Eigen::Vector3d p0 = V_.row(F_(f, 0)).transpose();
+    const Eigen::Vector3d n = (V_.row(F_(f, 1)).transpose() - p0).cross(V_.row(F_(f, 2)).transpose() - p0);
+    N.row(f) = n.normalized().transpose();
+  }
+  return N;
+}
+
+}  // namespace symcorr

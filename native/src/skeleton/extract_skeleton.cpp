@@ -1,0 +1,320 @@
+#include "symcorr/skeleton/extract_skeleton.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <sstream>
+
+#include "openmesh_types.h"
+#include "symcorr/core/exceptions.h"
+#include "symcorr/core/point_index.h"
+#include "symcorr/core/topology.h"
+#include "symcorr/skeleton/decimate_tracked.h"
+#include "symcorr/skeleton/fill_holes.h"
+#include "symcorr/skeleton/level_set_proxy.h"
+
+namespace symcorr {
+namespace {
+
+// A closed, single-component proxy of (part of) one input component.
+struct ProxyPiece {
+  TriangleMesh mesh;
+  std::vector<int> from_sub;  // sub-mesh vertex -> proxy vertex (-1: not represented by this piece)
+};
+
+// Sub-mesh of the faces `faces` with compact vertex ids.
+TriangleMesh extract_submesh(const TriangleMesh& mesh, const std::vector<int>& faces,
+                             std::vector<int>& sub_to_global) {
+  std::vector<int> g2s(mesh.n_vertices(), -1);
+  sub_to_global.clear();
+  TriangleMesh sub;
+  sub.F.resize(static_cast<Eigen::Index>(faces.size()), 3);
+  for (size_t i = 0; i < faces.size(); ++i)
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.F(faces[i], k);
+      if (g2s[v] < 0) {
+        g2s[v] = static_cast<int>(sub_to_global.size());
+        sub_to_global.push_back(v);
+      }
+      sub.F(static_cast<Eigen::Index>(i), k) = g2s[v];
+    }
+  sub.V.resize(static_cast<Eigen::Index>(sub_to_global.size()), 3);
+  for (size_t i = 0; i < sub_to_global.size(); ++i) sub.V.row(static_cast<Eigen::Index>(i)) = mesh.V.row(sub_to_global[i]);
+  sub.face_polygon.resize(faces.size());
+  std::iota(sub.face_polygon.begin(), sub.face_polygon.end(), 0);
+  return sub;
+}
+
+bool is_closed_manifold(const TriangleMesh& m) {
+  detail::OMesh om;
+  if (!detail::to_openmesh(m, om)) return false;
+  for (auto heh : om.halfedges())
+    if (om.is_boundary(heh)) return false;
+  for (auto vh : om.vertices())
+    if (om.is_isolated(vh) || !om.is_manifold(vh)) return false;
+  return true;
+}
+
+// Level-set proxy, split into its components; sub vertices go to the nearest proxy vertex.
+std::vector<ProxyPiece> level_set_pieces(const TriangleMesh& sub, const SkeletonOptions& opt) {
+  LevelSetOptions lo;
+  lo.voxel_size_ratio = opt.level_set_voxel_ratio;
+  const LevelSetProxy ls = level_set_remesh(sub, lo);
+  const FaceComponents comps = face_components(ls.mesh);
+  std::vector<ProxyPiece> pieces(comps.count);
+  std::vector<int> local(ls.mesh.n_vertices(), -1);
+  for (int c = 0; c < comps.count; ++c) {
+    std::vector<int> faces;
+    for (int f = 0; f < ls.mesh.n_faces(); ++f)
+      if (comps.face_component[f] == c) faces.push_back(f);
+    std::vector<int> s2g;
+    pieces[c].mesh = extract_submesh(ls.mesh, faces, s2g);
+    for (size_t i = 0; i < s2g.size(); ++i) local[s2g[i]] = static_cast<int>(i);
+    pieces[c].from_sub.assign(sub.n_vertices(), -1);
+  }
+  const PointIndex index(ls.mesh.V);
+  for (int v = 0; v < sub.n_vertices(); ++v) {
+    const int p = index.nearest(sub.V.row(v).transpose());
+    const int c = comps.vertex_component[p];
+    if (c >= 0) pieces[c].from_sub[v] = local[p];
+  }
+  return pieces;
+}
+
+// Skeleton of one proxy piece; vertex_node is sized to the whole input mesh (-1 elsewhere).
+Skeleton skeletonize_piece(const ProxyPiece& piece, const std::vector<int>& sub_to_global,
+                           const TriangleMesh& mesh, int component, const SkeletonOptions& opt,
+                           StageTimings& timings, int& proxy_vertices) {
+  ScopedStageTimer t_dec(timings, "decimate");
+  const DecimatedMesh dec = decimate_tracked(piece.mesh, opt.proxy_target_vertices);
+  t_dec.stop();
+  proxy_vertices += dec.mesh.n_vertices();
+  ScopedStageTimer t_mcf(timings, "contract");
+  const RawSkeleton raw = mean_curvature_skeleton(dec.mesh, opt.mcf);
+  t_mcf.stop();
+
+  ScopedStageTimer t_map(timings, "map_vertices");
+  Skeleton s;
+  s.positions = raw.positions;
+  s.edges = raw.edges;
+  s.node_component.assign(raw.positions.rows(), component);
+  std::vector<int> node_of(dec.mesh.n_vertices(), -1);
+  for (size_t n = 0; n < raw.node_vertices.size(); ++n)
+    for (int v : raw.node_vertices[n])
+      if (v >= 0 && v < dec.mesh.n_vertices()) node_of[v] = static_cast<int>(n);
+  const PointIndex nodes(raw.positions);
+  s.vertex_node.assign(mesh.n_vertices(), -1);
+  for (size_t sv = 0; sv < piece.from_sub.size(); ++sv) {
+    const int pv = piece.from_sub[sv];
+    if (pv < 0) continue;
+    const int dv = dec.vertex_map[pv];
+    int node = dv >= 0 ? node_of[dv] : -1;
+    const int g = sub_to_global[sv];
+    if (node < 0) node = nodes.nearest(mesh.V.row(g).transpose());
+    s.vertex_node[g] = node;
+  }
+  normalize_skeleton(s);
+  return s;
+}
+
+// Append `piece` to `all` (node ids offset).
+void append_skeleton(Skeleton& all, const Skeleton& piece) {
+  const int off = all.n_nodes();
+  RowMatrixX3d pos(off + piece.n_nodes(), 3);
+  pos << all.positions, piece.positions;
+  all.positions = std::move(pos);
+  for (size_t e = 0; e < piece.edges.size(); ++e) {
+    all.edges.push_back({piece.edges[e][0] + off, piece.edges[e][1] + off});
+    all.edge_is_joint.push_back(piece.edge_is_joint.empty() ? false : bool(piece.edge_is_joint[e]));
+  }
+  all.node_component.insert(all.node_component.end(), piece.node_component.begin(), piece.node_component.end());
+  if (all.vertex_node.empty()) all.vertex_node.assign(piece.vertex_node.size(), -1);
+  for (size_t v = 0; v < piece.vertex_node.size(); ++v)
+    if (piece.vertex_node[v] >= 0) all.vertex_node[v] = piece.vertex_node[v] + off;
+}
+
+// Connect the skeleton's connected parts by a minimum spanning tree of their closest node pairs.
+int join_parts(Skeleton& s) {
+  const int n = s.n_nodes();
+  std::vector<int> part(n, -1);
+  const auto adj = skeleton_adjacency(s);
+  int parts = 0;
+  for (int i = 0; i < n; ++i) {
+    if (part[i] >= 0) continue;
+    std::vector<int> stack = {i};
+    part[i] = parts;
+    while (!stack.empty()) {
+      const int x = stack.back();
+      stack.pop_back();
+      for (int y : adj[x])
+        if (part[y] < 0) {
+          part[y] = parts;
+          stack.push_back(y);
+        }
+    }
+    ++parts;
+  }
+  if (parts <= 1) return 0;
+  // Closest node pair between every two parts.
+  struct Link {
+    double d;
+    int a, b;
+  };
+  std::vector<Link> best(parts * parts, {std::numeric_limits<double>::infinity(), -1, -1});
+  for (int a = 0; a < n; ++a)
+    for (int b = a + 1; b < n; ++b) {
+      if (part[a] == part[b]) continue;
+      const int pa = std::min(part[a], part[b]), pb = std::max(part[a], part[b]);
+      const double d = (s.positions.row(a) - s.positions.row(b)).norm();
+      Link& l = best[pa * parts + pb];
+      if (d < l.d) l = {d, a, b};
+    }
+  std::vector<std::tuple<double, int, int, int, int>> cand;
+  for (int pa = 0; pa < parts; ++pa)
+    for (int pb = pa + 1; pb < parts; ++pb) {
+      const Link& l = best[pa * parts + pb];
+      if (l.a >= 0) cand.emplace_back(l.d, pa, pb, l.a, l.b);
+    }
+  std::sort(cand.begin(), cand.end());
+  std::vector<int> uf(parts);
+  std::iota(uf.begin(), uf.end(), 0);
+  auto find = [&](int x) {
+    while (uf[x] != x) x = uf[x] = uf[uf[x]];
+    return x;
+  };
+  int added = 0;
+  for (const auto& [d, pa, pb, a, b] : cand) {
+    const int ra = find(pa), rb = find(pb);
+    if (ra == rb) continue;
+    uf[ra] = rb;
+    s.edges.push_back({std::min(a, b), std::max(a, b)});
+    s.edge_is_joint.push_back(true);
+    ++added;
+  }
+  return added;
+}
+
+}  // namespace
+
+SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions& opt) {
+  SkeletonResult res;
+  ScopedStageTimer t_val(res.timings, "validate");
+  res.mesh_report = validate_mesh(mesh);
+  const double D = res.mesh_report.bbox_diagonal;
+  const double eps = kDegenerateAreaTolerance * D * D;
+  std::vector<bool> keep(mesh.n_faces());
+  for (int f = 0; f < mesh.n_faces(); ++f) keep[f] = !is_degenerate_face(mesh, f, eps);
+  const FaceComponents comps = face_components(mesh, keep);
+  const Eigen::VectorXd fa = face_areas(mesh);
+  std::vector<double> comp_area(comps.count, 0.0);
+  std::vector<std::vector<int>> comp_faces(comps.count);
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    if (comps.face_component[f] >= 0) {
+      comp_area[comps.face_component[f]] += fa[f];
+      comp_faces[comps.face_component[f]].push_back(f);
+    }
+  const double total_area = std::accumulate(comp_area.begin(), comp_area.end(), 0.0);
+  const int largest = static_cast<int>(std::max_element(comp_area.begin(), comp_area.end()) - comp_area.begin());
+  t_val.stop();
+  if (res.mesh_report.n_degenerate_faces > 0)
+    res.messages.push_back(std::to_string(res.mesh_report.n_degenerate_faces) + " degenerate face(s) ignored");
+
+  Skeleton all;
+  all.vertex_node.assign(mesh.n_vertices(), -1);
+  std::string first_error;
+  int done = 0;
+  for (int c = 0; c < comps.count; ++c) {
+    ComponentReport rep;
+    rep.faces = static_cast<int>(comp_faces[c].size());
+    rep.area = comp_area[c];
+    if (c != largest && comp_area[c] < opt.min_component_area_ratio * total_area) {
+      rep.proxy = "absorbed";
+      res.components.push_back(rep);
+      continue;
+    }
+    report_progress(opt.progress, "skeleton", double(done) / comps.count);
+    ScopedStageTimer t_proxy(res.timings, "proxy");
+    std::vector<int> sub_to_global;
+    const TriangleMesh sub = extract_submesh(mesh, comp_faces[c], sub_to_global);
+    std::vector<ProxyPiece> pieces;
+    bool use_level_set = opt.proxy_mode == ProxyMode::LevelSet;
+    if (!use_level_set) {
+      if (is_closed_manifold(sub)) {
+        rep.proxy = "direct";
+        pieces.push_back({sub, {}});
+      } else {
+        const HoleFillResult filled = fill_holes(sub, opt.max_hole_edges);
+        if (filled.ok && is_closed_manifold(filled.mesh)) {
+          rep.proxy = "holes-filled";
+          pieces.push_back({filled.mesh, {}});
+          res.messages.push_back("component " + std::to_string(c) + ": filled " +
+                                 std::to_string(filled.holes_filled) + " hole(s)");
+        } else {
+          use_level_set = true;
+        }
+      }
+      for (auto& p : pieces) {
+        p.from_sub.resize(sub.n_vertices());
+        std::iota(p.from_sub.begin(), p.from_sub.end(), 0);
+      }
+    }
+    t_proxy.stop();
+    std::vector<Skeleton> piece_skeletons;
+    for (int attempt = 0; attempt < 2 && piece_skeletons.empty(); ++attempt) {
+      try {
+        if (use_level_set) {
+          ScopedStageTimer t_ls(res.timings, "proxy");
+          pieces = level_set_pieces(sub, opt);
+          rep.proxy = "level-set";
+          res.messages.push_back("component " + std::to_string(c) + ": level-set remeshed (" +
+                                 std::to_string(pieces.size()) + " closed piece(s))");
+        }
+        rep.proxy_vertices = 0;
+        for (const auto& p : pieces)
+          piece_skeletons.push_back(
+              skeletonize_piece(p, sub_to_global, mesh, c, opt, res.timings, rep.proxy_vertices));
+      } catch (const Error& e) {
+        piece_skeletons.clear();
+        if (first_error.empty()) first_error = e.what();
+        if (use_level_set) break;
+        res.messages.push_back("component " + std::to_string(c) + ": " + e.what() + "; retrying on a level-set proxy");
+        use_level_set = true;
+      }
+    }
+    ScopedStageTimer t_clean(res.timings, "cleanup");
+    for (Skeleton& ps : piece_skeletons) {
+      const CleanupStats st = cleanup_skeleton(ps, mesh, D, opt.cleanup);
+      res.cleanup.merged_nodes += st.merged_nodes;
+      res.cleanup.removed_spurs += st.removed_spurs;
+      res.cleanup.removed_nodes += st.removed_nodes;
+      rep.nodes += ps.n_nodes();
+      append_skeleton(all, ps);
+    }
+    t_clean.stop();
+    res.components.push_back(rep);
+    ++done;
+  }
+  if (all.n_nodes() == 0)
+    throw TopologyError("no component of the mesh could be skeletonized" +
+                        (first_error.empty() ? std::string() : ": " + first_error));
+
+  ScopedStageTimer t_join(res.timings, "join");
+  normalize_skeleton(all);
+  const int joints = join_parts(all);
+  if (joints > 0)
+    res.messages.push_back("joined " + std::to_string(joints + 1) +
+                           " skeleton parts by their closest nodes (joint edges)");
+  // Vertices not covered yet (absorbed components, degenerate-only, unreferenced): nearest node.
+  const PointIndex nodes(all.positions);
+  for (int v = 0; v < mesh.n_vertices(); ++v)
+    if (all.vertex_node[v] < 0) all.vertex_node[v] = nodes.nearest(mesh.V.row(v).transpose());
+  normalize_skeleton(all);
+  update_node_radii(all, mesh);
+  t_join.stop();
+  report_progress(opt.progress, "skeleton", 1.0);
+  res.skeleton = std::move(all);
+  return res;
+}
+
+}  // namespace symcorr

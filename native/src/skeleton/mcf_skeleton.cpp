@@ -1,0 +1,61 @@
+#include "symcorr/skeleton/mcf_skeleton.h"
+
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Mean_curvature_flow_skeletonization.h>
+#include <CGAL/boost/graph/graph_traits_TriMesh_ArrayKernelT.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <cmath>
+
+#include "openmesh_types.h"
+#include "symcorr/core/exceptions.h"
+#include "symcorr/core/topology.h"
+
+namespace symcorr {
+
+RawSkeleton mean_curvature_skeleton(const TriangleMesh& mesh, const McfOptions& o) {
+  using detail::OMesh;
+  OMesh om;
+  if (!detail::to_openmesh(mesh, om))
+    throw TopologyError("skeletonization needs a manifold, consistently oriented mesh");
+  for (auto heh : om.halfedges())
+    if (om.is_boundary(heh)) throw TopologyError("skeletonization needs a closed mesh (found a border)");
+  for (auto vh : om.vertices())
+    if (om.is_isolated(vh)) throw TopologyError("skeletonization needs a mesh without isolated vertices");
+  if (face_components(mesh).count != 1)
+    throw TopologyError("skeletonization needs a single connected component");
+
+  using Skeletonization = CGAL::Mean_curvature_flow_skeletonization<OMesh>;
+  RawSkeleton raw;
+  try {
+    Skeletonization mcs(om);
+    mcs.set_max_triangle_angle(o.max_triangle_angle_deg * CGAL_PI / 180.0);
+    mcs.set_min_edge_length(o.min_edge_length_ratio * bounding_box_diagonal(mesh));
+    mcs.set_quality_speed_tradeoff(o.quality_speed_tradeoff);
+    mcs.set_is_medially_centered(o.is_medially_centered);
+    mcs.set_medially_centered_speed_tradeoff(o.medially_centered_speed_tradeoff);
+    mcs.set_area_variation_factor(o.area_variation_factor);
+    mcs.set_max_iterations(static_cast<std::size_t>(o.max_iterations));
+    typename Skeletonization::Skeleton skel;
+    mcs(skel);
+    const auto n = boost::num_vertices(skel);
+    raw.positions.resize(static_cast<Eigen::Index>(n), 3);
+    raw.node_vertices.resize(n);
+    for (auto v : CGAL::make_range(boost::vertices(skel))) {
+      const auto& p = skel[v].point;
+      raw.positions.row(static_cast<Eigen::Index>(v)) << p.x(), p.y(), p.z();
+      for (auto iv : skel[v].vertices) raw.node_vertices[v].push_back(iv.idx());
+    }
+    for (auto e : CGAL::make_range(boost::edges(skel))) {
+      const int a = static_cast<int>(boost::source(e, skel)), b = static_cast<int>(boost::target(e, skel));
+      if (a != b) raw.edges.push_back({std::min(a, b), std::max(a, b)});
+    }
+  } catch (const std::exception& e) {
+    throw SolverError(std::string("mean curvature skeletonization failed: ") + e.what());
+  }
+  if (raw.positions.rows() == 0 || !raw.positions.allFinite())
+    throw SolverError("mean curvature skeletonization produced no usable nodes");
+  return raw;
+}
+
+}  // namespace symcorr

@@ -1,0 +1,195 @@
+#include "symcorr/skeleton/skeleton_cleanup.h"
+
+#include <algorithm>
+#include <limits>
+#include <map>
+#include <numeric>
+#include <set>
+
+namespace symcorr {
+namespace {
+
+// Mutable graph view used during clean-up.
+struct WorkGraph {
+  std::vector<Eigen::Vector3d> pos;
+  std::vector<double> weight;          // number of surface vertices (>= 1 for weighting)
+  std::vector<std::set<int>> adj;
+  std::set<std::pair<int, int>> joint; // joint edges (a < b)
+  std::vector<int> redirect;           // node -> node it was merged into (self when alive)
+  std::vector<bool> alive;
+
+  int find(int x) {
+    while (redirect[x] != x) x = redirect[x] = redirect[redirect[x]];
+    return x;
+  }
+  bool is_joint(int a, int b) const { return joint.count({std::min(a, b), std::max(a, b)}) > 0; }
+  int degree(int v) const { return static_cast<int>(adj[v].size()); }
+  // Merge b into a.
+  void merge(int a, int b, bool move_position) {
+    if (move_position) {
+      const double wa = std::max(weight[a], 1e-9), wb = std::max(weight[b], 1e-9);
+      pos[a] = (wa * pos[a] + wb * pos[b]) / (wa + wb);
+    }
+    weight[a] += weight[b];
+    for (int n : adj[b]) {
+      adj[n].erase(b);
+      const bool j = is_joint(b, n);
+      if (j) joint.erase({std::min(b, n), std::max(b, n)});
+      if (n != a) {
+        adj[n].insert(a);
+        adj[a].insert(n);
+        if (j) joint.insert({std::min(a, n), std::max(a, n)});
+      }
+    }
+    adj[b].clear();
+    adj[a].erase(b);
+    alive[b] = false;
+    redirect[b] = a;
+  }
+};
+
+}  // namespace
+
+CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D,
+                              const SkeletonCleanupOptions& o) {
+  CleanupStats stats;
+  const int n = skel.n_nodes();
+  if (n == 0) return stats;
+  WorkGraph g;
+  g.pos.resize(n);
+  g.weight.assign(n, 0.0);
+  g.adj.resize(n);
+  g.redirect.resize(n);
+  std::iota(g.redirect.begin(), g.redirect.end(), 0);
+  g.alive.assign(n, true);
+  for (int i = 0; i < n; ++i) g.pos[i] = skel.positions.row(i).transpose();
+  for (int v : skel.vertex_node)
+    if (v >= 0 && v < n) g.weight[v] += 1.0;
+  for (size_t e = 0; e < skel.edges.size(); ++e) {
+    const int a = skel.edges[e][0], b = skel.edges[e][1];
+    g.adj[a].insert(b);
+    g.adj[b].insert(a);
+    if (e < skel.edge_is_joint.size() && skel.edge_is_joint[e]) g.joint.insert({std::min(a, b), std::max(a, b)});
+  }
+
+  // 1. Contract short edges, shortest first (re-evaluated after each contraction).
+  const double merge_len = o.merge_length_ratio * D;
+  while (true) {
+    double best = merge_len;
+    int ba = -1, bb = -1;
+    for (int a = 0; a < n; ++a) {
+      if (!g.alive[a]) continue;
+      for (int b : g.adj[a]) {
+        if (b <= a || g.is_joint(a, b)) continue;
+        const double len = (g.pos[a] - g.pos[b]).norm();
+        if (len < best) {
+          best = len;
+          ba = a;
+          bb = b;
+        }
+      }
+    }
+    if (ba < 0) break;
+    g.merge(ba, bb, true);
+    ++stats.merged_nodes;
+  }
+
+  // Radius estimate per alive node from the current assignment.
+  auto radii = [&]() {
+    std::vector<double> sum(n, 0.0), cnt(n, 0.0);
+    for (size_t v = 0; v < skel.vertex_node.size(); ++v) {
+      if (skel.vertex_node[v] < 0) continue;
+      const int node = g.find(skel.vertex_node[v]);
+      sum[node] += (mesh.V.row(static_cast<Eigen::Index>(v)).transpose() - g.pos[node]).norm();
+      cnt[node] += 1.0;
+    }
+    for (int i = 0; i < n; ++i) sum[i] = cnt[i] > 0 ? sum[i] / cnt[i] : 0.0;
+    return sum;
+  };
+
+  // 2. Spur removal.
+  const double spur_len = o.spur_length_ratio * D;
+  while (true) {
+    const std::vector<double> rad = radii();
+    struct Spur {
+      double length;
+      int junction;
+      std::vector<int> nodes;
+    };
+    std::vector<Spur> spurs;
+    for (int s = 0; s < n; ++s) {
+      if (!g.alive[s] || g.degree(s) != 1) continue;
+      Spur sp{0.0, -1, {s}};
+      int prev = s, cur = *g.adj[s].begin();
+      if (g.is_joint(prev, cur)) continue;
+      sp.length += (g.pos[prev] - g.pos[cur]).norm();
+      bool ok = true;
+      while (g.degree(cur) == 2) {
+        sp.nodes.push_back(cur);
+        int next = -1;
+        for (int x : g.adj[cur])
+          if (x != prev) next = x;
+        if (next < 0 || g.is_joint(cur, next)) {
+          ok = false;
+          break;
+        }
+        sp.length += (g.pos[cur] - g.pos[next]).norm();
+        prev = cur;
+        cur = next;
+      }
+      if (!ok || g.degree(cur) < 3) continue;  // a plain path or a joint: not a spur
+      sp.junction = cur;
+      const double limit = std::max(spur_len, o.spur_radius_factor * rad[cur]);
+      if (sp.length < limit) spurs.push_back(std::move(sp));
+    }
+    if (spurs.empty()) break;
+    std::sort(spurs.begin(), spurs.end(), [](const Spur& a, const Spur& b) {
+      return a.length < b.length || (a.length == b.length && a.nodes[0] < b.nodes[0]);
+    });
+    int removed_this_pass = 0;
+    for (const Spur& sp : spurs) {
+      if (!g.alive[sp.junction] || g.degree(sp.junction) < 3) continue;
+      bool intact = true;
+      for (int x : sp.nodes) intact = intact && g.alive[x];
+      if (!intact) continue;
+      for (auto it = sp.nodes.rbegin(); it != sp.nodes.rend(); ++it) {
+        g.merge(sp.junction, *it, false);
+        ++stats.removed_nodes;
+      }
+      ++stats.removed_spurs;
+      ++removed_this_pass;
+    }
+    if (removed_this_pass == 0) break;
+  }
+
+  // 3. Compact.
+  std::vector<int> new_id(n, -1);
+  int m = 0;
+  for (int i = 0; i < n; ++i)
+    if (g.alive[i]) new_id[i] = m++;
+  Skeleton out;
+  out.positions.resize(m, 3);
+  out.node_component.assign(m, 0);
+  for (int i = 0; i < n; ++i)
+    if (g.alive[i]) {
+      out.positions.row(new_id[i]) = g.pos[i].transpose();
+      if (i < static_cast<int>(skel.node_component.size())) out.node_component[new_id[i]] = skel.node_component[i];
+    }
+  for (int a = 0; a < n; ++a) {
+    if (!g.alive[a]) continue;
+    for (int b : g.adj[a])
+      if (b > a) {
+        out.edges.push_back({new_id[a], new_id[b]});
+        out.edge_is_joint.push_back(g.is_joint(a, b));
+      }
+  }
+  out.vertex_node.resize(skel.vertex_node.size());
+  for (size_t v = 0; v < skel.vertex_node.size(); ++v)
+    out.vertex_node[v] = skel.vertex_node[v] < 0 ? -1 : new_id[g.find(skel.vertex_node[v])];
+  normalize_skeleton(out);
+  update_node_radii(out, mesh);
+  skel = std::move(out);
+  return stats;
+}
+
+}  // namespace symcorr
