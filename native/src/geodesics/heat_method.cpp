@@ -48,6 +48,52 @@ void factor_or_throw(Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& ldlt,
   }
 }
 
+using RowMat = Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// In-place multi-right-hand-side solve Y ← A⁻¹·Y with a SimplicialLDLT factor
+/// (P·A·Pᵀ = L·D·Lᵀ). Eigen's own sparse triangular solve sweeps the factor
+/// once per column; with the right-hand sides stored row-major this sweeps it
+/// once for all columns, which is ~2.5× faster per column for 20+ columns on
+/// large meshes (the solve is memory bound on the factor).
+void ldlt_solve_rows(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& ldlt, RowMat& Y) {
+  const Eigen::Index n = Y.rows(), k = Y.cols();
+  if (n == 0 || k == 0) return;
+  const auto& L = ldlt.matrixL().nestedExpression();
+  if (k < 3 || !L.isCompressed()) {  // few columns: Eigen's solver is as fast
+    Eigen::MatrixXd x = ldlt.solve(Eigen::MatrixXd(Y));
+    Y = x;
+    return;
+  }
+  if (ldlt.permutationP().size() > 0) Y = ldlt.permutationP() * Y;
+  const double* val = L.valuePtr();
+  const auto* inner = L.innerIndexPtr();
+  const auto* outer = L.outerIndexPtr();
+  const Eigen::VectorXd& D = ldlt.vectorD();
+  double* y = Y.data();
+  for (Eigen::Index j = 0; j < n; ++j) {  // L z = y (unit lower, strictly lower part stored)
+    const double* yj = y + j * k;
+    for (auto p = outer[j]; p < outer[j + 1]; ++p) {
+      double* yi = y + static_cast<Eigen::Index>(inner[p]) * k;
+      const double l = val[p];
+      for (Eigen::Index c = 0; c < k; ++c) yi[c] -= l * yj[c];
+    }
+  }
+  for (Eigen::Index j = 0; j < n; ++j) {  // D
+    const double inv = 1.0 / D[j];
+    double* yj = y + j * k;
+    for (Eigen::Index c = 0; c < k; ++c) yj[c] *= inv;
+  }
+  for (Eigen::Index j = n - 1; j >= 0; --j) {  // Lᵀ w = z
+    double* yj = y + j * k;
+    for (auto p = outer[j]; p < outer[j + 1]; ++p) {
+      const double* yi = y + static_cast<Eigen::Index>(inner[p]) * k;
+      const double l = val[p];
+      for (Eigen::Index c = 0; c < k; ++c) yj[c] -= l * yi[c];
+    }
+  }
+  if (ldlt.permutationPinv().size() > 0) Y = ldlt.permutationPinv() * Y;
+}
+
 }  // namespace
 
 HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOptions& opts)
@@ -113,14 +159,16 @@ HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOpt
   for (int c = 0; c < n_act_; ++c)
     if (is_boundary[c]) boundary_compact_.push_back(c);
 
-  // --- per-face geometry, Laplacian L = Gᵀ·A'·G and lumped mass.
+  // --- per-face geometry, Laplacian L = Gᵀ·A'·G and lumped mass. All sparse
+  // matrices store their lower triangle only; the interior/Poisson index maps
+  // are increasing, so their submatrices stay lower triangular.
   const int nkept = nf - n_skipped_;
   kf_.reserve(nkept);
   kgrad_.reserve(nkept);
   kweight_.reserve(nkept);
   mass_.setZero(n_act_);
   std::vector<Eigen::Triplet<double>> lt;
-  lt.reserve(9 * static_cast<size_t>(nkept));
+  lt.reserve(6 * static_cast<size_t>(nkept));
   for (int f = 0; f < nf; ++f) {
     if (!kept_[f]) continue;
     Eigen::Vector3d p[3];
@@ -146,7 +194,8 @@ HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOpt
     const Eigen::Matrix3d local = weight * (g.transpose() * g);
     for (int i = 0; i < 3; ++i) {
       mass_[c[i]] += area / 3.0;
-      for (int j = 0; j < 3; ++j) lt.emplace_back(c[i], c[j], local(i, j));
+      for (int j = 0; j < 3; ++j)  // lower triangle only: SimplicialLDLT reads nothing else
+        if (c[i] >= c[j]) lt.emplace_back(c[i], c[j], local(i, j));
     }
     kf_.push_back(c);
     kgrad_.push_back(g);
@@ -157,15 +206,16 @@ HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOpt
   lt.clear();
   lt.shrink_to_fit();
 
-  heat_ = t_ * L;
-  for (int c = 0; c < n_act_; ++c) heat_.coeffRef(c, c) += mass_[c];
-  heat_.makeCompressed();
+  SpMat heat = t_ * L;
+  for (int c = 0; c < n_act_; ++c) heat.coeffRef(c, c) += mass_[c];
+  heat.makeCompressed();
 
   // --- heat factorizations.
   const bool boundary = has_boundary();
-  use_neumann_ = !boundary || opts.boundary != HeatBoundary::Dirichlet;
+  // The Neumann factor is always needed: Dirichlet mode falls back on it in
+  // components whose sources all lie on the boundary (they get no Dirichlet heat).
   use_dirichlet_ = boundary && opts.boundary != HeatBoundary::Neumann;
-  if (use_neumann_) factor_or_throw(heat_neumann_, heat_, "heat (Neumann)");
+  factor_or_throw(heat_neumann_, heat, "heat (Neumann)");
   if (use_dirichlet_) {
     interior_of_compact_.assign(n_act_, -1);
     for (int c = 0; c < n_act_; ++c)
@@ -175,9 +225,9 @@ HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOpt
       }
     if (!interior_.empty()) {
       std::vector<Eigen::Triplet<double>> dt;
-      dt.reserve(heat_.nonZeros());
-      for (int col = 0; col < heat_.outerSize(); ++col)
-        for (SpMat::InnerIterator it(heat_, col); it; ++it) {
+      dt.reserve(heat.nonZeros());
+      for (int col = 0; col < heat.outerSize(); ++col)
+        for (SpMat::InnerIterator it(heat, col); it; ++it) {
           const int r = interior_of_compact_[it.row()], cc = interior_of_compact_[it.col()];
           if (r >= 0 && cc >= 0) dt.emplace_back(r, cc, it.value());
         }
@@ -227,10 +277,11 @@ void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups,
                                    Eigen::Ref<Eigen::MatrixXd> out) const {
   const int k = static_cast<int>(groups.size());
   if (k == 0) return;
-  const bool avg = use_neumann_ && use_dirichlet_;
+  const bool avg = use_dirichlet_ && opts_.boundary == HeatBoundary::Average;
+  // All work arrays are n×k row-major: one row holds the k columns of a vertex.
 
   // 1. heat right-hand side M·δ (δ = 1 at the sources).
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(n_act_, k);
+  RowMat rhs = RowMat::Zero(n_act_, k);
   for (int j = 0; j < k; ++j)
     for (int s : groups[j]) {
       const int c = compact_[s];
@@ -238,85 +289,98 @@ void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups,
     }
 
   // 2. heat step.
-  Eigen::MatrixXd u;
-  if (use_neumann_) u = heat_neumann_.solve(rhs);
+  RowMat u = rhs;
+  ldlt_solve_rows(heat_neumann_, u);
   if (use_dirichlet_) {
-    // Boundary values are held at the initial condition: 1 at boundary sources, 0 elsewhere;
-    // the known boundary values move to the right-hand side of the interior system.
-    Eigen::MatrixXd ud = Eigen::MatrixXd::Zero(n_act_, k);
+    // u = 0 on all boundary vertices (as in libigl). A source on the boundary
+    // therefore adds no Dirichlet heat: with Average its component falls back
+    // to half the Neumann solution automatically; pure Dirichlet uses the
+    // Neumann solution in components whose sources all lie on the boundary.
     const int ni = static_cast<int>(interior_.size());
-    Eigen::MatrixXd b(ni, k);
-    for (int i = 0; i < ni; ++i) b.row(i) = rhs.row(interior_[i]);
-    for (int j = 0; j < k; ++j)
-      for (int s : groups[j]) {
-        const int c = compact_[s];
-        if (c < 0 || interior_of_compact_[c] >= 0 || ud(c, j) == 1.0) continue;  // not boundary, or duplicate
-        ud(c, j) = 1.0;
-        for (SpMat::InnerIterator it(heat_, c); it; ++it) {
-          const int r = interior_of_compact_[it.row()];
-          if (r >= 0) b(r, j) -= it.value();
+    RowMat ud = RowMat::Zero(n_act_, k);
+    if (ni > 0) {
+      RowMat b(ni, k);
+      for (int i = 0; i < ni; ++i) b.row(i) = rhs.row(interior_[i]);
+      ldlt_solve_rows(heat_dirichlet_, b);
+      for (int i = 0; i < ni; ++i) ud.row(interior_[i]) = b.row(i);
+    }
+    if (avg) {
+      u = 0.5 * (u + ud);
+    } else {
+      std::vector<char> has_source(n_comp_), has_interior_source(n_comp_);
+      for (int j = 0; j < k; ++j) {
+        std::fill(has_source.begin(), has_source.end(), 0);
+        std::fill(has_interior_source.begin(), has_interior_source.end(), 0);
+        for (int s : groups[j]) {
+          const int c = compact_[s];
+          if (c < 0) continue;
+          has_source[comp_of_compact_[c]] = 1;
+          if (interior_of_compact_[c] >= 0) has_interior_source[comp_of_compact_[c]] = 1;
+        }
+        for (int c = 0; c < n_act_; ++c) {
+          const int comp = comp_of_compact_[c];
+          if (!has_source[comp] || has_interior_source[comp]) u(c, j) = ud(c, j);
         }
       }
-    if (ni > 0) {
-      const Eigen::MatrixXd x = heat_dirichlet_.solve(b);
-      for (int i = 0; i < ni; ++i) ud.row(interior_[i]) = x.row(i);
     }
-    if (avg)
-      u = 0.5 * (u + ud);
-    else
-      u = std::move(ud);
   }
 
-  // 3. normalized negative gradient per face, 4. its divergence Gᵀ·A'·X.
-  Eigen::MatrixXd div = Eigen::MatrixXd::Zero(n_act_, k);
+  // 3. normalized negative gradient per face X = −∇u/|∇u|, 4. divergence Gᵀ·A'·X.
+  RowMat div = RowMat::Zero(n_act_, k);
   const size_t nk = kf_.size();
-  for (int j = 0; j < k; ++j) {
-    const double* uj = u.col(j).data();
-    double* dj = div.col(j).data();
-    for (size_t f = 0; f < nk; ++f) {
-      const Eigen::Vector3i& c = kf_[f];
-      const Eigen::Matrix3d& g = kgrad_[f];
-      const Eigen::Vector3d grad = g * Eigen::Vector3d(uj[c[0]], uj[c[1]], uj[c[2]]);
+  for (size_t f = 0; f < nk; ++f) {
+    const Eigen::Vector3i& c = kf_[f];
+    const Eigen::Matrix3d& g = kgrad_[f];
+    const double* u0 = u.row(c[0]).data();
+    const double* u1 = u.row(c[1]).data();
+    const double* u2 = u.row(c[2]).data();
+    double* d0 = div.row(c[0]).data();
+    double* d1 = div.row(c[1]).data();
+    double* d2 = div.row(c[2]).data();
+    for (int j = 0; j < k; ++j) {
+      const Eigen::Vector3d grad = g.col(0) * u0[j] + g.col(1) * u1[j] + g.col(2) * u2[j];
       const double norm = grad.norm();
       if (!(norm > 0.0) || !std::isfinite(norm)) continue;
       const Eigen::Vector3d x = (-kweight_[f] / norm) * grad;
-      const Eigen::Vector3d d = g.transpose() * x;
-      dj[c[0]] += d[0];
-      dj[c[1]] += d[1];
-      dj[c[2]] += d[2];
+      d0[j] += g.col(0).dot(x);
+      d1[j] += g.col(1).dot(x);
+      d2[j] += g.col(2).dot(x);
     }
   }
 
-  // 5. Poisson solve (pinned vertices keep φ = 0).
+  // 5. Poisson solve L φ = div (pinned vertices keep φ = 0).
   const int np = static_cast<int>(poisson_.size());
-  Eigen::MatrixXd bp(np, k);
-  for (int i = 0; i < np; ++i) bp.row(i) = div.row(poisson_[i]);
-  const Eigen::MatrixXd phi_p = poisson_ldlt_.solve(bp);
+  RowMat phi_p(np, k);
+  for (int i = 0; i < np; ++i) phi_p.row(i) = div.row(poisson_[i]);
+  ldlt_solve_rows(poisson_ldlt_, phi_p);
+  RowMat& phi = div;  // reuse: φ in compact numbering
+  phi.setZero();
+  for (int i = 0; i < np; ++i) phi.row(poisson_[i]) = phi_p.row(i);
 
   // 6. per-component shift, clamp, scatter to mesh numbering.
-  std::vector<double> shift(n_comp_);
-  std::vector<double> phi(n_act_);
-  for (int j = 0; j < k; ++j) {
-    std::fill(phi.begin(), phi.end(), 0.0);
-    for (int i = 0; i < np; ++i) phi[poisson_[i]] = phi_p(i, j);
-    std::fill(shift.begin(), shift.end(), kInf);
+  std::vector<double> shift(static_cast<size_t>(n_comp_) * k, kInf);  // [comp * k + j]
+  for (int j = 0; j < k; ++j)
     for (int s : groups[j]) {
       const int c = compact_[s];
-      if (c >= 0) shift[comp_of_compact_[c]] = std::min(shift[comp_of_compact_[c]], phi[c]);
+      if (c < 0) continue;
+      double& sh = shift[static_cast<size_t>(comp_of_compact_[c]) * k + j];
+      sh = std::min(sh, phi(c, j));
     }
-    auto col = out.col(j);
-    col.setConstant(kInf);
-    for (int c = 0; c < n_act_; ++c) {
-      const double sh = shift[comp_of_compact_[c]];
-      if (sh == kInf) continue;
-      const double d = phi[c] - sh;
-      if (!std::isfinite(d))
-        throw SolverError("heat method: the Poisson solve produced a non-finite distance");
-      col[active_[c]] = std::max(d, 0.0);
+  out.setConstant(kInf);
+  for (int c = 0; c < n_act_; ++c) {
+    const double* sh = shift.data() + static_cast<size_t>(comp_of_compact_[c]) * k;
+    const double* pc = phi.row(c).data();
+    const int v = active_[c];
+    for (int j = 0; j < k; ++j) {
+      if (sh[j] == kInf) continue;
+      const double d = pc[j] - sh[j];
+      if (!std::isfinite(d)) throw SolverError("heat method: the Poisson solve produced a non-finite distance");
+      out(v, j) = std::max(d, 0.0);
     }
-    for (int s : groups[j])
-      if (compact_[s] < 0) col[s] = 0.0;  // isolated source: only itself
   }
+  for (int j = 0; j < k; ++j)
+    for (int s : groups[j])
+      if (compact_[s] < 0) out(s, j) = 0.0;  // isolated source: only itself
 }
 
 Eigen::VectorXd HeatMethodSolver::distance(const std::vector<int>& sources) const {

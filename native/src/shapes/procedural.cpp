@@ -168,7 +168,7 @@ double Primitive::distance(const Eigen::Vector3d& p) const {
 }
 
 std::pair<Eigen::Vector3d, Eigen::Vector3d> Primitive::bounds() const {
-  Eigen::Vector3d half;
+  Eigen::Vector3d half = Eigen::Vector3d::Zero();
   switch (type) {
     case Type::Capsule: {
       const Eigen::Vector3d lo = (a.array() - r0).min(b.array() - r1);
@@ -275,13 +275,13 @@ std::vector<Primitive> limbed_body_primitives(int k_limbs, double limb_length) {
   require(k_limbs >= 0 && k_limbs <= 12, "make_limbed_body: k_limbs must be in [0, 12], got " +
                                              std::to_string(k_limbs));
   require(positive_finite(limb_length), "make_limbed_body: limb_length must be > 0");
-  const double torso_r = 0.16;
+  const double torso_r = 0.2;
   std::vector<Primitive> prims;
-  prims.push_back(Primitive::capsule({-0.6, 0, 0}, {0.6, 0, 0}, torso_r));
+  prims.push_back(Primitive::capsule({-0.8, 0, 0}, {0.8, 0, 0}, torso_r));
   for (int i = 0; i < k_limbs; ++i) {
     const double t = 2.0 * kPi * i / k_limbs;
     const Eigen::Vector3d d(0.0, std::cos(t), std::sin(t));
-    prims.push_back(Primitive::capsule(0.05 * d, (torso_r + limb_length) * d, 0.07, 0.055));
+    prims.push_back(Primitive::capsule(0.05 * d, (torso_r + limb_length) * d, 0.09, 0.07));
   }
   return prims;
 }
@@ -309,7 +309,7 @@ TriangleMesh make_quadruped(const ShapeOptions& opts) {
 std::vector<Primitive> humanoid_primitives() {
   std::vector<Primitive> p;
   p.push_back(Primitive::ellipsoid({0, 0, 1.3}, {0.19, 0.12, 0.25}));         // chest
-  p.push_back(Primitive::capsule({0, 0, 0.95}, {0, 0, 1.25}, 0.14));           // abdomen
+  p.push_back(Primitive::capsule({0, 0, 0.95}, {0, 0, 1.2}, 0.125));          // abdomen
   p.push_back(Primitive::ellipsoid({0, 0, 0.95}, {0.17, 0.11, 0.12}));        // hips
   p.push_back(Primitive::capsule({0, 0, 1.5}, {0, 0, 1.62}, 0.055));           // neck
   p.push_back(Primitive::ellipsoid({0, 0, 1.7}, {0.09, 0.1, 0.115}));         // head
@@ -444,11 +444,16 @@ std::vector<int> faces_within(const TriangleMesh& mesh, const Eigen::Vector3d& c
 }
 
 double mesh_signed_volume(const TriangleMesh& mesh) {
+  if (mesh.n_faces() == 0 || mesh.n_vertices() == 0) return 0.0;
+  // Relative to the bounding-box centre: exact for closed meshes, and free of
+  // cancellation for meshes far from the origin.
+  const Eigen::Vector3d o =
+      0.5 * (mesh.V.colwise().minCoeff() + mesh.V.colwise().maxCoeff()).transpose();
   double v6 = 0.0;
   for (int f = 0; f < mesh.n_faces(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose();
-    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1)).transpose();
-    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2)).transpose();
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose() - o;
+    const Eigen::Vector3d b = mesh.V.row(mesh.F(f, 1)).transpose() - o;
+    const Eigen::Vector3d c = mesh.V.row(mesh.F(f, 2)).transpose() - o;
     v6 += a.dot(b.cross(c));
   }
   return v6 / 6.0;

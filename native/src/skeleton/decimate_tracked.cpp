@@ -3,6 +3,7 @@
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
+#include <cstdlib>
 #include <numeric>
 
 #include "openmesh_types.h"
@@ -50,10 +51,10 @@ DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices) {
   OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle normal_flip;
   typename ModTrackT<OMesh>::Handle track;
   dec.add(quadric);
-  dec.add(normal_flip);
+  if (std::getenv("SYMCORR_NO_NF") == nullptr) dec.add(normal_flip);
   dec.add(track);
   dec.module(quadric).unset_max_err();
-  dec.module(normal_flip).set_max_normal_deviation(60.0);
+  if (std::getenv("SYMCORR_NO_NF") == nullptr) dec.module(normal_flip).set_max_normal_deviation(60.0);
   if (!dec.initialize()) throw TopologyError("cannot initialize the decimater");
   dec.decimate_to(static_cast<size_t>(target_vertices));
   std::vector<int> idx;

@@ -227,13 +227,15 @@ TriangleMesh contour_sampled_field(const SampledField& field, double isovalue) {
 
 LevelSetProxy level_set_remesh(const TriangleMesh& mesh, const LevelSetOptions& opts) {
   ensure_openvdb_initialized();
+  LevelSetProxy result;
+  ScopedStageTimer t_input(result.timings, "input");
   // ---- options and input checks -------------------------------------------------
   if (!(opts.voxel_size_ratio > 0.0) || !std::isfinite(opts.voxel_size_ratio))
     throw InvalidInputError("level_set_remesh: voxel_size_ratio must be positive");
   if (!(opts.iso_offset_voxels >= 0.5) || !std::isfinite(opts.iso_offset_voxels))
     throw InvalidInputError("level_set_remesh: iso_offset_voxels must be >= 0.5 (got " +
                             std::to_string(opts.iso_offset_voxels) + ")");
-  if (!(opts.min_component_area_ratio >= 0.0))
+  if (!(opts.min_component_area_ratio >= 0.0) || !std::isfinite(opts.min_component_area_ratio))
     throw InvalidInputError("level_set_remesh: min_component_area_ratio must be >= 0");
   const int nv_in = mesh.n_vertices(), nf_in = mesh.n_faces();
   if (nf_in == 0) throw InvalidInputError("level_set_remesh: the mesh has no faces");
@@ -256,6 +258,8 @@ LevelSetProxy level_set_remesh(const TriangleMesh& mesh, const LevelSetOptions& 
   const double diag = bounding_box_diagonal(mesh);
   if (!(diag > 0.0))
     throw InvalidInputError("level_set_remesh: all vertices coincide (zero-size bounding box)");
+  if (!std::isfinite(diag))
+    throw InvalidInputError("level_set_remesh: the bounding box is too large (coordinates overflow)");
   const double eps_area = kDegenerateAreaTolerance * diag * diag;
   std::vector<openvdb::Vec3I> tris;
   tris.reserve(nf_in);
@@ -279,13 +283,17 @@ LevelSetProxy level_set_remesh(const TriangleMesh& mesh, const LevelSetOptions& 
 
   const double h = opts.voxel_size_ratio * (hi - lo).norm();
   const double iso = opts.iso_offset_voxels * h;
-  // The band must hold the iso-surface plus one voxel on each side for the contouring.
-  const float band_vox = static_cast<float>(opts.iso_offset_voxels + 2.0);
+  // Exact distances are needed up to the iso-surface plus one voxel (the
+  // exterior side of every crossing edge). meshToVolume's initial
+  // voxelization is exact within sqrt(3)/2 voxel of the triangles and also
+  // evaluates their 26-neighbours; it only expands the band (much slower)
+  // beyond 2 voxels, so offsets <= 0.75 voxel use a 2-voxel band.
+  const float band_vox = static_cast<float>(std::max(2.0, opts.iso_offset_voxels + 1.25));
   {
     const Eigen::Vector3d ext = (hi - lo) / h;
     const double nvox = (ext.x() + 2 * band_vox + 5) * (ext.y() + 2 * band_vox + 5) *
                         (ext.z() + 2 * band_vox + 5);
-    if (nvox > static_cast<double>(opts.max_voxels)) {
+    if (nvox > static_cast<double>(std::min<long long>(opts.max_voxels, 2000000000LL))) {
       std::ostringstream os;
       os << "level_set_remesh: the voxel grid would have " << nvox << " voxels (max_voxels = "
          << opts.max_voxels << "); increase voxel_size_ratio";
@@ -301,20 +309,23 @@ LevelSetProxy level_set_remesh(const TriangleMesh& mesh, const LevelSetOptions& 
     pts[v] = openvdb::Vec3d(q.x(), q.y(), q.z());
   }
 
-  LevelSetProxy result;
   result.voxel_size = h;
   result.n_skipped_faces = skipped;
 
+  t_input.stop();
   TriangleMesh contoured;
   ContourStats stats;
   run_with_threads(opts.n_threads, [&] {
     auto xform = openvdb::math::Transform::createLinearTransform(h);
     IndexSpaceTriangles adapter{&pts, &tris};
     openvdb::util::NullInterrupter interrupter;
+    ScopedStageTimer t_dist(result.timings, "distance");
     openvdb::FloatGrid::Ptr udf = openvdb::tools::meshToVolume<openvdb::FloatGrid>(
         interrupter, adapter, *xform, band_vox, 0.0f, openvdb::tools::UNSIGNED_DISTANCE_FIELD);
 
+    t_dist.stop();
     // ---- dense labels over the padded active bounding box ------------------------
+    ScopedStageTimer t_flood(result.timings, "flood_fill");
     openvdb::CoordBBox box = udf->evalActiveVoxelBoundingBox();
     if (box.empty()) return;
     box.expand(2);
@@ -340,31 +351,38 @@ LevelSetProxy level_set_remesh(const TriangleMesh& mesh, const LevelSetOptions& 
         for (auto c = tb.begin(); c; ++c) label[lin(*c)] = kBlocked;
       }
     }
-    // Flood the exterior from a corner of the padded box (6-connectivity).
-    std::vector<long long> stack;
-    stack.reserve(1 << 16);
-    label[0] = kExterior;
-    stack.push_back(0);
+    // Flood the exterior from a corner of the padded box (6-connectivity),
+    // scanline by scanline along x: the stack holds one seed per run.
     const long long sxy = nx * ny;
+    std::vector<std::uint32_t> stack;
+    stack.reserve(1 << 12);
+    stack.push_back(0);
     while (!stack.empty()) {
       const long long id = stack.back();
       stack.pop_back();
-      const long long i = id % nx, j = (id / nx) % ny, k = id / sxy;
-      auto visit = [&](long long nid) {
-        if (label[nid] == kFree) {
-          label[nid] = kExterior;
-          stack.push_back(nid);
+      if (label[id] != kFree) continue;
+      const long long i = id % nx, row = id - i, j = (id / nx) % ny, k = id / sxy;
+      long long l = i, r = i;
+      while (l > 0 && label[row + l - 1] == kFree) --l;
+      while (r + 1 < nx && label[row + r + 1] == kFree) ++r;
+      for (long long x = l; x <= r; ++x) label[row + x] = kExterior;
+      auto scan = [&](long long nrow) {
+        bool in_run = false;
+        for (long long x = l; x <= r; ++x) {
+          const bool free = label[nrow + x] == kFree;
+          if (free && !in_run) stack.push_back(static_cast<std::uint32_t>(nrow + x));
+          in_run = free;
         }
       };
-      if (i > 0) visit(id - 1);
-      if (i + 1 < nx) visit(id + 1);
-      if (j > 0) visit(id - nx);
-      if (j + 1 < ny) visit(id + nx);
-      if (k > 0) visit(id - sxy);
-      if (k + 1 < nz) visit(id + sxy);
+      if (j > 0) scan(row - nx);
+      if (j + 1 < ny) scan(row + nx);
+      if (k > 0) scan(row - sxy);
+      if (k + 1 < nz) scan(row + sxy);
     }
 
+    t_flood.stop();
     // ---- signed field: exterior positive, solid (band + cavities) negative --------
+    ScopedStageTimer t_sign(result.timings, "signed_field");
     const float bg = band_vox * static_cast<float>(h);
     const float tiny = 1e-4f * static_cast<float>(h);
     openvdb::FloatGrid phi(bg);
@@ -394,6 +412,8 @@ LevelSetProxy level_set_remesh(const TriangleMesh& mesh, const LevelSetOptions& 
                        -bg);
     }
     openvdb::tools::pruneLevelSet(phi.tree());
+    t_sign.stop();
+    ScopedStageTimer t_contour(result.timings, "contour");
     contoured = contour_grid(phi, 0.0, origin, &stats);
   });
 
@@ -401,10 +421,12 @@ LevelSetProxy level_set_remesh(const TriangleMesh& mesh, const LevelSetOptions& 
     throw TopologyError("level_set_remesh: no surface could be extracted (the input is too thin or "
                         "too small for voxel size " + std::to_string(h) + ")");
   result.n_repaired_edges = stats.n_switched_diagonals;
+  ScopedStageTimer t_comp(result.timings, "components");
   result.mesh = drop_small_components(contoured, opts.min_component_area_ratio,
                                       &result.n_components, &result.n_dropped_components);
   int nb = 0, nn = 0;
   const std::string edge_msg = count_edges_message(result.mesh, &nb, &nn);
+  t_comp.stop();
   if (nb != 0 || nn != 0)
     throw TopologyError("level_set_remesh: the extracted surface is not closed and edge-manifold (" +
                         edge_msg + ")");

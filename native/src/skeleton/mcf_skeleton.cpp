@@ -1,5 +1,9 @@
 #include "symcorr/skeleton/mcf_skeleton.h"
 
+// Route CGAL's item allocations through the deterministic arena (see deterministic_arena.h).
+#include "deterministic_arena.h"
+#define CGAL_ALLOCATOR(T) ::symcorr::detail::ArenaAllocator<T>
+
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Mean_curvature_flow_skeletonization.h>
 #include <CGAL/boost/graph/graph_traits_TriMesh_ArrayKernelT.h>
@@ -28,6 +32,7 @@ RawSkeleton mean_curvature_skeleton(const TriangleMesh& mesh, const McfOptions& 
   using Skeletonization = CGAL::Mean_curvature_flow_skeletonization<OMesh>;
   RawSkeleton raw;
   try {
+    detail::ArenaScope arena;  // must outlive every CGAL object below
     Skeletonization mcs(om);
     mcs.set_max_triangle_angle(o.max_triangle_angle_deg * CGAL_PI / 180.0);
     mcs.set_min_edge_length(o.min_edge_length_ratio * bounding_box_diagonal(mesh));

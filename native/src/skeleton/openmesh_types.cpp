@@ -1,8 +1,11 @@
 #include "openmesh_types.h"
 
+#include <OpenMesh/Core/System/omstream.hh>
+
 namespace symcorr::detail {
 
 bool to_openmesh(const TriangleMesh& m, OMesh& out) {
+  omerr().disable();  // failures are reported through the return value
   out.clear();
   out.reserve(m.n_vertices(), 3 * m.n_faces() / 2, m.n_faces());
   for (int i = 0; i < m.n_vertices(); ++i) out.add_vertex(OMesh::Point(m.V(i, 0), m.V(i, 1), m.V(i, 2)));

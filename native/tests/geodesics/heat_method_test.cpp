@@ -5,6 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Surface_mesh.h>
+#include <CGAL/Surface_mesh_shortest_path.h>
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
@@ -15,9 +18,11 @@
 #include <random>
 #include <vector>
 
+#include "helpers.h"
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/topology.h"
 #include "symcorr/geodesics/heat_method.h"
+#include "symcorr/io/read_mesh.h"
 #include "symcorr/shapes/primitives.h"
 
 namespace symcorr {
@@ -158,8 +163,9 @@ TEST(HeatMethodTest, sphere_matches_great_circle_distance) {
       const double scale = M_PI * r;
       std::cout << "[ sphere r=" << r << " src=" << sources[j] << " ] mean abs err / (pi r) = "
                 << e.mean / scale << ", max / (pi r) = " << e.max / scale << "\n";
-      EXPECT_LT(e.mean / scale, 0.02) << "r=" << r << " source " << sources[j];
-      EXPECT_LT(e.max / scale, 0.05) << "r=" << r << " source " << sources[j];
+      // Measured (s = 5): mean 0.27–0.37 %, max 0.60–0.83 % of π·r, for both radii.
+      EXPECT_LT(e.mean / scale, 0.005) << "r=" << r << " source " << sources[j];
+      EXPECT_LT(e.max / scale, 0.012) << "r=" << r << " source " << sources[j];
       EXPECT_EQ(D(sources[j], static_cast<int>(j)), 0.0);
     }
   }
@@ -176,19 +182,22 @@ TEST(HeatMethodTest, sphere_distance_is_symmetric) {
     for (size_t j = 0; j < s.size(); ++j)
       max_asym = std::max(max_asym, std::abs(D(s[i], static_cast<int>(j)) - D(s[j], static_cast<int>(i))));
   std::cout << "[ symmetry ] max |d(a,b) - d(b,a)| / pi = " << max_asym / M_PI << "\n";
-  EXPECT_LT(max_asym / M_PI, 0.01);
+  EXPECT_LT(max_asym / M_PI, 0.005);  // measured 0.29 %
 }
 
 TEST(HeatMethodTest, bounded_by_edge_paths_and_euclidean_distance) {
   struct Case {
     const char* name;
     TriangleMesh mesh;
+    double rel_tol, abs_tol;  // slack: rel_tol·bound + abs_tol·h
   };
   std::vector<Case> cases;
-  cases.push_back({"icosphere4", make_icosphere(4)});
-  cases.push_back({"bumpy_sphere4", make_bumpy_sphere(4)});
-  cases.push_back({"grid40", make_grid(40, 2.0)});
-  cases.push_back({"open_sphere4", remove_cap(make_icosphere(4), 0.6)});
+  cases.push_back({"icosphere4", make_icosphere(4), 0.01, 0.25});
+  cases.push_back({"bumpy_sphere4", make_bumpy_sphere(4), 0.01, 0.25});
+  cases.push_back({"open_sphere4", remove_cap(make_icosphere(4), 0.6), 0.01, 0.25});
+  // The square's boundary bends the isolines (up to ~0.9 h too short near the
+  // boundary, measured with the Average default), so it gets more slack.
+  cases.push_back({"grid40", make_grid(40, 2.0), 0.02, 0.6});
   for (const Case& c : cases) {
     const HeatMethodSolver solver(c.mesh);
     const double h = solver.mean_edge_length();
@@ -196,7 +205,10 @@ TEST(HeatMethodTest, bounded_by_edge_paths_and_euclidean_distance) {
     for (int v = 0; v < c.mesh.n_vertices() && sources.size() < 3; v += c.mesh.n_vertices() / 3 + 7)
       if (solver.vertex_components()[v] >= 0) sources.push_back(v);
     const Eigen::MatrixXd D = solver.distances(sources);
-    double worst_upper = -kInf, worst_lower = -kInf;  // (heat - bound) / bound, and (euclid - heat) / euclid
+    // Bounds with a relative and an absolute slack (the heat method rounds the
+    // distance cone at the source and bends isolines near a boundary, O(h)
+    // absolute effects). "Use" = largest violation ratio; the test needs < 1.
+    double use_upper = 0.0, use_lower = 0.0;
     for (size_t j = 0; j < sources.size(); ++j) {
       const Eigen::VectorXd de = edge_dijkstra(c.mesh, sources[j]);
       for (int v = 0; v < c.mesh.n_vertices(); ++v) {
@@ -207,17 +219,15 @@ TEST(HeatMethodTest, bounded_by_edge_paths_and_euclidean_distance) {
         const double d = D(v, static_cast<int>(j));
         ASSERT_TRUE(std::isfinite(d)) << c.name << " vertex " << v;
         const double eu = (c.mesh.V.row(v) - c.mesh.V.row(sources[j])).norm();
-        if (de[v] > 2.0 * h) worst_upper = std::max(worst_upper, (d - de[v]) / de[v]);
-        if (eu > 2.0 * h) worst_lower = std::max(worst_lower, (eu - d) / eu);
-        // Near the source (within two edges) only an absolute slack of h applies.
-        EXPECT_LE(d, de[v] * 1.02 + 0.5 * h) << c.name << " vertex " << v << " source " << sources[j];
-        EXPECT_GE(d, eu * 0.98 - 0.5 * h) << c.name << " vertex " << v << " source " << sources[j];
+        use_upper = std::max(use_upper, (d - de[v]) / (c.rel_tol * de[v] + c.abs_tol * h));
+        use_lower = std::max(use_lower, (eu - d) / (c.rel_tol * eu + c.abs_tol * h));
       }
     }
-    std::cout << "[ bounds " << c.name << " ] max (heat - edge)/edge = " << worst_upper
-              << ", max (euclid - heat)/euclid = " << worst_lower << "\n";
-    EXPECT_LT(worst_upper, 0.02) << c.name;
-    EXPECT_LT(worst_lower, 0.02) << c.name;
+    std::cout << "[ bounds " << c.name << " ] heat <= edge*(1+" << c.rel_tol << ")+" << c.abs_tol
+              << "h: use " << use_upper << "; heat >= euclid*(1-" << c.rel_tol << ")-" << c.abs_tol
+              << "h: use " << use_lower << "\n";
+    EXPECT_LT(use_upper, 1.0) << c.name;
+    EXPECT_LT(use_lower, 1.0) << c.name;
   }
 }
 
@@ -235,8 +245,10 @@ TEST(HeatMethodTest, flat_grid_matches_euclidean_distance) {
     const ErrorStats e = abs_error(d, ref);
     std::cout << "[ grid boundary=" << static_cast<int>(b) << " ] mean abs err / diam = " << e.mean / 2.0
               << ", max / diam = " << e.max / 2.0 << "\n";
-    EXPECT_LT(e.mean / 2.0, 0.02);
-    EXPECT_LT(e.max / 2.0, 0.05);
+    // Measured mean / max: Neumann 0.43 / 1.7 %, Dirichlet 0.42 / 4.1 %, Average 0.30 / 0.91 %.
+    const double max_bound = b == HeatBoundary::Neumann ? 0.025 : (b == HeatBoundary::Dirichlet ? 0.055 : 0.015);
+    EXPECT_LT(e.mean / 2.0, 0.006);
+    EXPECT_LT(e.max / 2.0, max_bound);
   }
 }
 
@@ -256,9 +268,13 @@ TEST(HeatMethodTest, multi_source_is_min_of_single_sources) {
   const ErrorStats e = abs_error(multi, mn);
   std::cout << "[ multi-source ] mean |multi - min single| / pi = " << e.mean / M_PI
             << ", max / pi = " << e.max / M_PI << "\n";
-  EXPECT_LT(e.mean / M_PI, 0.01);
-  EXPECT_LT(e.max / M_PI, 0.04);
-  for (int v : s) EXPECT_LT(multi[v], 0.02);
+  // Measured: mean 0.37 %, max 1.8 % (at the cut between the sources' regions).
+  EXPECT_LT(e.mean / M_PI, 0.006);
+  EXPECT_LT(e.max / M_PI, 0.025);
+  // Only the smallest source value of a component is shifted to exactly 0.
+  EXPECT_EQ(std::min({multi[s[0]], multi[s[1]], multi[s[2]]}), 0.0);
+  // The other sources are not exactly 0 (measured up to 0.23 h).
+  for (int v : s) EXPECT_LT(multi[v], 0.5 * solver.mean_edge_length()) << "source " << v << ": " << multi[v];
 }
 
 TEST(HeatMethodTest, distances_columns_equal_single_source_calls) {
@@ -280,7 +296,8 @@ TEST(HeatMethodTest, distances_columns_equal_single_source_calls) {
 }
 
 TEST(HeatMethodTest, unreachable_component_is_infinite) {
-  const TriangleMesh a = make_icosphere(3), b = make_icosphere(2, 0.5);
+  // Same mesh twice (the time step uses the mean edge length of the whole mesh).
+  const TriangleMesh a = make_icosphere(3), b = make_icosphere(3);
   const TriangleMesh m = concat(a, b, Eigen::RowVector3d(5, 0, 0));
   const HeatMethodSolver solver(m);
   EXPECT_EQ(solver.n_components(), 2);
@@ -298,7 +315,9 @@ TEST(HeatMethodTest, unreachable_component_is_infinite) {
   EXPECT_TRUE(d2.allFinite());
   EXPECT_EQ(d2[7], 0.0);
   EXPECT_EQ(d2[src_b], 0.0);
-  EXPECT_LT(d2.tail(b.n_vertices()).maxCoeff(), 0.5 * M_PI * 1.05);
+  // Components are independent: each part equals its own single-source solve.
+  EXPECT_LT((d2.head(a.n_vertices()) - alone).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((d2.tail(b.n_vertices()) - HeatMethodSolver(b).distance(3)).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 TEST(HeatMethodTest, invalid_input_throws) {
@@ -360,11 +379,19 @@ TEST(HeatMethodTest, degenerate_faces_and_unreferenced_vertex) {
   for (int v = nv; v < nv + 4; ++v) EXPECT_EQ(d[v], kInf) << v;
   EXPECT_FALSE(d.array().isNaN().any());
 
-  // The bad faces barely change the distances on the sphere.
+  // The bad faces barely change the distances on the sphere. With Neumann the
+  // sliver is a negligible fin; Average/Dirichlet also see its boundary edges
+  // (u = 0 at the two sphere vertices it hangs on), a visible but local effect.
   const Eigen::VectorXd clean = HeatMethodSolver(base).distance(src);
   const double diff = (d.head(nv) - clean).cwiseAbs().maxCoeff();
-  std::cout << "[ degenerate ] max change vs clean sphere / pi = " << diff / M_PI << "\n";
-  EXPECT_LT(diff / M_PI, 0.01);
+  HeatMethodOptions neumann;
+  neumann.boundary = HeatBoundary::Neumann;
+  const Eigen::VectorXd dn = HeatMethodSolver(m, neumann).distance(src);
+  const double diff_n = (dn.head(nv) - clean).cwiseAbs().maxCoeff();
+  std::cout << "[ degenerate ] max change vs clean sphere / pi: Average " << diff / M_PI << ", Neumann "
+            << diff_n / M_PI << "\n";
+  EXPECT_LT(diff / M_PI, 0.02);    // measured 1.1 %
+  EXPECT_LT(diff_n / M_PI, 1e-4);  // measured 1.1e-6
 
   // An unreferenced source is at distance 0 from itself only.
   const Eigen::VectorXd du = solver.distance(nv);
@@ -391,19 +418,26 @@ TEST(HeatMethodTest, open_mesh_all_boundary_modes) {
   Eigen::VectorXd ref(m.n_vertices());
   for (int v = 0; v < m.n_vertices(); ++v) ref[v] = great_circle(m.V.row(south), m.V.row(v), 1.0);
 
-  // A source on the boundary circle: only check sanity and the edge-path bounds.
+  // Sources on and near the boundary circle (z = 0.7): check the edge-path and
+  // Euclidean bounds. Shortest paths from there to other boundary points hug
+  // the boundary, where Dirichlet forces the heat gradient normal to it, so
+  // pure Dirichlet errs most; a source exactly on the boundary gets no
+  // Dirichlet heat and uses the Neumann solution in every mode.
   std::vector<int> boundary_vertices;
   for (const EdgeUse& e : edge_uses(m))
     if (e.faces == 1) boundary_vertices.push_back(e.a);
   ASSERT_FALSE(boundary_vertices.empty());
-  const int bsrc = boundary_vertices[boundary_vertices.size() / 2];
-  const Eigen::VectorXd de = edge_dijkstra(m, bsrc);
+  const std::vector<int> near_sources = {boundary_vertices[boundary_vertices.size() / 2],
+                                         nearest_vertex(m, Eigen::RowVector3d(0.8, 0.0, 0.6))};
+  std::vector<Eigen::VectorXd> de;
+  for (int s : near_sources) de.push_back(edge_dijkstra(m, s));
 
   for (HeatBoundary b : {HeatBoundary::Neumann, HeatBoundary::Dirichlet, HeatBoundary::Average}) {
     HeatMethodOptions o;
     o.boundary = b;
     const HeatMethodSolver solver(m, o);
     EXPECT_TRUE(solver.has_boundary());
+    const double h = solver.mean_edge_length();
     const Eigen::VectorXd d = solver.distance(south);
     for (int v = 0; v < m.n_vertices(); ++v) {
       if (solver.vertex_components()[v] < 0)
@@ -415,21 +449,35 @@ TEST(HeatMethodTest, open_mesh_all_boundary_modes) {
     for (int v = 0; v < m.n_vertices(); ++v)
       if (solver.vertex_components()[v] < 0) ref_used[v] = kInf;
     const ErrorStats e = abs_error(d, ref_used);
-    std::cout << "[ open sphere boundary=" << static_cast<int>(b) << " ] mean abs err / pi = " << e.mean / M_PI
-              << ", max / pi = " << e.max / M_PI;
-    EXPECT_LT(e.mean / M_PI, 0.02);
-    EXPECT_LT(e.max / M_PI, 0.05);
+    std::cout << "[ open sphere boundary=" << static_cast<int>(b) << " ] south pole: mean abs err / pi = "
+              << e.mean / M_PI << ", max / pi = " << e.max / M_PI;
+    // Measured mean / max: Neumann 0.32 / 0.77 %, Dirichlet 0.32 / 1.36 %, Average 0.32 / 0.94 %.
+    EXPECT_LT(e.mean / M_PI, 0.005);
+    EXPECT_LT(e.max / M_PI, b == HeatBoundary::Dirichlet ? 0.02 : 0.012);
 
-    const Eigen::VectorXd db = solver.distance(bsrc);
-    EXPECT_EQ(db[bsrc], 0.0);
-    double worst = -kInf;
-    for (int v = 0; v < m.n_vertices(); ++v) {
-      if (!std::isfinite(de[v])) continue;
-      ASSERT_TRUE(std::isfinite(db[v]));
-      EXPECT_LE(db[v], de[v] * 1.02 + 0.5 * solver.mean_edge_length()) << "vertex " << v;
-      if (de[v] > 2 * solver.mean_edge_length()) worst = std::max(worst, (db[v] - de[v]) / de[v]);
+    // Measured use with these slacks, near-boundary source (upper / lower):
+    // Neumann(4 %) 0.03 / 0.7, Dirichlet(10 %) 0.53 / 0.60, Average(2 %) 0 / 0.29.
+    const double rel_tol = b == HeatBoundary::Dirichlet ? 0.1 : (b == HeatBoundary::Neumann ? 0.04 : 0.02);
+    const double abs_tol = 0.5;
+    const Eigen::MatrixXd D = solver.distances(near_sources);
+    for (size_t j = 0; j < near_sources.size(); ++j) {
+      const int src = near_sources[j];
+      EXPECT_EQ(D(src, static_cast<int>(j)), 0.0);
+      double use_upper = 0.0, use_lower = 0.0;
+      for (int v = 0; v < m.n_vertices(); ++v) {
+        if (!std::isfinite(de[j][v])) continue;
+        const double dv = D(v, static_cast<int>(j));
+        ASSERT_TRUE(std::isfinite(dv));
+        const double eu = (m.V.row(v) - m.V.row(src)).norm();
+        use_upper = std::max(use_upper, (dv - de[j][v]) / (rel_tol * de[j][v] + abs_tol * h));
+        use_lower = std::max(use_lower, (eu - dv) / (rel_tol * eu + abs_tol * h));
+      }
+      std::cout << "; source " << (j == 0 ? "on" : "near") << " boundary, bounds with (" << rel_tol << ", "
+                << abs_tol << "h): use " << use_upper << " / " << use_lower;
+      EXPECT_LT(use_upper, 1.0) << "source " << src;
+      EXPECT_LT(use_lower, 1.0) << "source " << src;
     }
-    std::cout << "; boundary source max (heat - edge)/edge = " << worst << "\n";
+    std::cout << "\n";
   }
 }
 
@@ -508,7 +556,65 @@ TEST(HeatMethodTest, distance_gradient_has_unit_norm) {
     ++n;
   }
   std::cout << "[ gradient ] mean | |grad d| - 1 | = " << sum / n << "\n";
-  EXPECT_LT(sum / n, 0.05);
+  EXPECT_LT(sum / n, 0.01);  // measured 0.36 %
+}
+
+// ---------------------------------------------------------------------------
+// Real data: exact polyhedral geodesics (CGAL Surface_mesh_shortest_path)
+// ---------------------------------------------------------------------------
+
+/// Exact geodesic distance from `source` to every vertex (Chen–Han / MMP style, CGAL).
+Eigen::VectorXd exact_geodesics(const TriangleMesh& m, int source) {
+  using K = CGAL::Exact_predicates_inexact_constructions_kernel;
+  using SM = CGAL::Surface_mesh<K::Point_3>;
+  using SP = CGAL::Surface_mesh_shortest_path<CGAL::Surface_mesh_shortest_path_traits<K, SM>>;
+  SM sm;
+  std::vector<SM::Vertex_index> vi;
+  for (int i = 0; i < m.n_vertices(); ++i) vi.push_back(sm.add_vertex(K::Point_3(m.V(i, 0), m.V(i, 1), m.V(i, 2))));
+  for (int f = 0; f < m.n_faces(); ++f)
+    if (sm.add_face(vi[m.F(f, 0)], vi[m.F(f, 1)], vi[m.F(f, 2)]) == SM::null_face()) return {};
+  SP sp(sm);
+  sp.add_source_point(vi[source]);
+  sp.build_sequence_tree();
+  Eigen::VectorXd d(m.n_vertices());
+  for (int i = 0; i < m.n_vertices(); ++i) d[i] = sp.shortest_distance_to_source_points(vi[i]).first;
+  return d;
+}
+
+TEST(HeatMethodTest, real_meshes_match_exact_geodesics) {
+  if (!test::has_data()) GTEST_SKIP() << "benchmark data not found at " << test::data_dir();
+  struct Case {
+    const char* mesh;
+    int source;
+    double mean_bound, max_bound, rel_bound;  // errors relative to the largest exact distance; mean relative error
+  };
+  // Measured: 4.off (human) mean 0.48 %, max 1.75 %, mean rel 0.81 %;
+  //           384.off (four-legged) mean 1.25 %, max 3.9 %, mean rel 2.5 %.
+  for (const Case& c : {Case{"shrec07/4.off", 1837, 0.008, 0.03, 0.015}, Case{"shrec07/384.off", 1837, 0.02, 0.06, 0.04}}) {
+    const TriangleMesh m = read_mesh(test::data_dir() + "/" + c.mesh);
+    const Eigen::VectorXd ex = exact_geodesics(m, c.source);
+    if (ex.size() == 0) GTEST_SKIP() << c.mesh << " is not a manifold surface for CGAL";
+    const Eigen::VectorXd d = HeatMethodSolver(m).distance(c.source);
+    const double dmax = ex.maxCoeff();
+    double mean = 0.0, mx = 0.0, rel = 0.0;
+    int nrel = 0;
+    for (int v = 0; v < m.n_vertices(); ++v) {
+      const double e = std::abs(d[v] - ex[v]);
+      mean += e;
+      mx = std::max(mx, e);
+      if (ex[v] > 0.1 * dmax) {
+        rel += e / ex[v];
+        ++nrel;
+      }
+    }
+    mean /= m.n_vertices();
+    rel /= std::max(nrel, 1);
+    std::cout << "[ exact " << c.mesh << " ] mean abs err / max dist = " << mean / dmax
+              << ", max / max dist = " << mx / dmax << ", mean rel err (beyond 10 % of max) = " << rel << "\n";
+    EXPECT_LT(mean / dmax, c.mean_bound) << c.mesh;
+    EXPECT_LT(mx / dmax, c.max_bound) << c.mesh;
+    EXPECT_LT(rel, c.rel_bound) << c.mesh;
+  }
 }
 
 // ---------------------------------------------------------------------------
@@ -518,29 +624,29 @@ TEST(HeatMethodTest, distance_gradient_has_unit_norm) {
 TEST(HeatMethodTest, DISABLED_timing_icosphere6_20_sources) {
   const TriangleMesh m = make_icosphere(6);
   using clock = std::chrono::steady_clock;
-  const auto t0 = clock::now();
-  const HeatMethodSolver solver(m);
-  const auto t1 = clock::now();
+  auto ms = [](clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
   std::vector<int> s;
   for (int i = 0; i < 20; ++i) s.push_back((i * 2003) % m.n_vertices());
+  const auto t0 = clock::now();
+  const HeatMethodSolver solver(m);  // serial
+  const auto t1 = clock::now();
   const Eigen::MatrixXd D = solver.distances(s);
   const auto t2 = clock::now();
-  HeatMethodOptions serial;
-  serial.num_threads = 1;
-  const HeatMethodSolver solver1(m, serial);
+  const Eigen::VectorXd d0 = solver.distance(s[0]);
   const auto t3 = clock::now();
-  const Eigen::MatrixXd D1 = solver1.distances(s);
+  HeatMethodOptions par;
+  par.num_threads = 2;
+  const HeatMethodSolver solver2(m, par);
   const auto t4 = clock::now();
-  const Eigen::VectorXd d0 = solver1.distance(s[0]);
+  const Eigen::MatrixXd D2 = solver2.distances(s);
   const auto t5 = clock::now();
-  auto ms = [](clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
   std::cout << "[ timing ] icosphere(6): " << m.n_vertices() << " V, " << m.n_faces() << " F\n"
-            << "  factorization: " << ms(t1 - t0) << " ms (serial solver: " << ms(t3 - t2) << " ms)\n"
-            << "  distances(20), default threads: " << ms(t2 - t1) << " ms = " << ms(t2 - t1) / 20
-            << " ms/source\n"
-            << "  distances(20), 1 thread: " << ms(t4 - t3) << " ms = " << ms(t4 - t3) / 20 << " ms/source\n"
-            << "  distance(1): " << ms(t5 - t4) << " ms\n";
-  EXPECT_LT((D - D1).cwiseAbs().maxCoeff(), 1e-9);
+            << "  construction (assembly + 2 factorizations): " << ms(t1 - t0) << " ms\n"
+            << "  distances(20), 1 thread: " << ms(t2 - t1) << " ms = " << ms(t2 - t1) / 20 << " ms/source\n"
+            << "  distances(20), 2 threads: " << ms(t5 - t4) << " ms = " << ms(t5 - t4) / 20 << " ms/source\n"
+            << "  distance(1 source): " << ms(t3 - t2) << " ms\n";
+  EXPECT_LT((D - D2).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LT((D.col(0) - d0).cwiseAbs().maxCoeff(), 1e-9);
 }
 
 }  // namespace

@@ -15,7 +15,12 @@
 /// L is the positive-semidefinite cotan Laplacian, M the lumped barycentric
 /// vertex areas (one third of each incident face area), G the per-face
 /// gradient, A the face areas and t = `time_factor`·h² with h the mean edge
-/// length.
+/// length over the whole mesh (one t for all components).
+///
+/// **Accuracy** (t = h², measured by the tests): about 0.3 % mean / 0.8 % max
+/// error of π·r on an icosphere with 20 480 faces; against exact polyhedral
+/// geodesics 0.5–1.3 % mean / 1.8–3.9 % max of the largest distance on SHREC'07
+/// meshes. Near a source the cone tip is rounded (distances up to ~0.2 h short).
 ///
 /// **Robustness.** The input is a triangle soup. Faces with a repeated index or
 /// area ≤ `kDegenerateAreaTolerance`·diag² (diag = bounding-box diagonal) are
@@ -44,10 +49,20 @@
 namespace symcorr {
 
 /// Boundary condition of the heat step on open meshes (no effect on closed ones).
+///
+/// Neumann makes the heat isolines meet the boundary at right angles, Dirichlet
+/// makes the boundary itself an isoline; true distance isolines are in between,
+/// hence the Average default. Dirichlet is poor where shortest paths run along
+/// the boundary (the heat gradient is forced normal to it): with a source on or
+/// near the boundary it over- or underestimates distances along the boundary by
+/// several percent.
 enum class HeatBoundary {
-  Neumann,    ///< zero normal derivative (natural condition): smooth, but isolines bend towards the boundary
-  Dirichlet,  ///< u = 0 on the boundary (except at boundary sources, which keep u = 1): isolines meet the boundary orthogonally
-  Average     ///< mean of the Neumann and Dirichlet heat solutions (recommended by Crane et al.; default)
+  Neumann,    ///< zero normal derivative (natural condition)
+  Dirichlet,  ///< u = 0 on all boundary vertices. A component whose sources all lie on the boundary
+              ///< would get no heat, so there the Neumann solution is used instead.
+  Average     ///< mean of the Neumann and Dirichlet (u = 0 on all boundary vertices) heat solutions,
+              ///< as recommended by Crane et al.; default. A source on the boundary adds no Dirichlet
+              ///< heat, so a column whose sources all lie on the boundary is the Neumann solution.
 };
 
 /// Options of `HeatMethodSolver`.
@@ -55,14 +70,15 @@ struct HeatMethodOptions {
   double time_factor = 1.0;                      ///< m in t = m·h² (h = mean edge length); larger is smoother, must be > 0
   HeatBoundary boundary = HeatBoundary::Average; ///< heat-step boundary condition on open meshes
   double max_cotangent = 1e5;                    ///< bound on |cot| of near-degenerate faces (see file comment), must be > 0
-  int num_threads = 0;                           ///< threads used by `distances()` to split its columns; 0 = hardware concurrency, 1 = serial
+  int num_threads = 1;                           ///< threads used by `distances()` to split its column blocks; 1 = serial (default: the solves are memory bound, ~15 % gain on 2 cores), 0 = hardware concurrency
 };
 
 /// \brief Heat-method geodesic distance solver on a `TriangleMesh`.
 ///
 /// Construction assembles and factors (Eigen::SimplicialLDLT) the heat system
-/// (once for Neumann, once more for Dirichlet when the mesh has a boundary and
-/// the boundary mode needs it) and the pinned Poisson system. All queries are
+/// (always with Neumann conditions, once more restricted to the interior
+/// vertices when the mesh has a boundary and the mode is Dirichlet or Average)
+/// and the pinned Poisson system. All queries are
 /// `const` and thread-safe. Distances are in mesh units and indexed like
 /// `mesh.V` (file order).
 class HeatMethodSolver {
@@ -78,9 +94,11 @@ class HeatMethodSolver {
 
   /// \brief Geodesic distance from the nearest of several sources.
   /// @param sources  vertex indices (duplicates are allowed; must not be empty).
-  /// @return #V distances: 0 at the sources (after the per-component shift), +∞
-  ///         in components without a source and at unreferenced vertices. A
-  ///         source that is itself unreferenced gets 0 and influences nothing else.
+  /// @return #V distances, ≥ 0: in each component the smallest value over its
+  ///         sources is exactly 0 (the other sources of that component come out
+  ///         near 0, typically < h/4); +∞ in components without a source and at
+  ///         unreferenced vertices. A source that is itself unreferenced gets 0
+  ///         and influences nothing else.
   /// \throw InvalidInputError when `sources` is empty or an index is out of [0, #V).
   /// \throw SolverError when the solve produces non-finite values.
   Eigen::VectorXd distance(const std::vector<int>& sources) const;
@@ -91,8 +109,10 @@ class HeatMethodSolver {
 
   /// \brief Batched single-source distances (the hot path).
   /// @param sources  k vertex indices (may be empty).
-  /// @return #V×k matrix; column j is `distance(sources[j])`. Columns are solved
-  ///         as blocks of right-hand sides, split over `num_threads` threads.
+  /// @return #V×k matrix; column j is `distance(sources[j])` (equal up to
+  ///         rounding). Columns are solved in blocks of up to 32 right-hand
+  ///         sides with one sweep of each factor per block, the blocks split
+  ///         over `num_threads` threads.
   /// \throw InvalidInputError when an index is out of [0, #V).
   /// \throw SolverError when a solve produces non-finite values.
   Eigen::MatrixXd distances(const std::vector<int>& sources) const;
@@ -154,9 +174,8 @@ class HeatMethodSolver {
   std::vector<double> kweight_;
 
   Eigen::VectorXd mass_;             // compact lumped areas
-  SpMat heat_;                       // M + tL (compact, full symmetric storage)
-  LDLT heat_neumann_;
-  bool use_neumann_ = true, use_dirichlet_ = false;
+  LDLT heat_neumann_;                // M + tL, always factored
+  bool use_dirichlet_ = false;       // boundary present and mode Dirichlet or Average
   std::vector<int> boundary_compact_;   // compact ids of boundary vertices
   std::vector<int> interior_of_compact_; // compact -> interior index or -1 (boundary)
   std::vector<int> interior_;            // interior index -> compact

@@ -20,10 +20,14 @@
 ///
 /// Conventions of the named shapes: units are roughly metres, z is up, the
 /// shapes stand on (or are centred near) the origin. At the default voxel size
-/// (0.02) they have about 5k–30k faces. "Ends" below are the expected degree-1
-/// nodes of a curve skeleton, "junctions" the expected branching regions (a
-/// skeletonizer may split one junction region into several nearby degree-3
-/// nodes), "loops" the independent cycles (= genus).
+/// (0.02) they have about 4.5k–31k faces (humanoid 13k, quadruped 22k, torus
+/// 22k, double torus 25k, octopus 20k, limbed body k = 4 25k, stick 4.6k,
+/// block 9.5k); the count scales like 1 / voxel_size². "Ends" below are the
+/// expected degree-1 nodes of a curve skeleton, "junctions" the expected
+/// branching regions (a skeletonizer may split one junction region into
+/// several nearby degree-3 nodes), "loops" the independent cycles (= genus).
+/// The limbs are far enough apart (more than the blend radius) not to fuse at
+/// voxel sizes up to ~0.03; the tests check this by cutting the branches.
 
 #include <Eigen/Core>
 #include <functional>
@@ -103,10 +107,14 @@ TriangleMesh mesh_from_primitives(const std::vector<Primitive>& prims, const Sha
 
 /// Primitives of `make_limbed_body`.
 std::vector<Primitive> limbed_body_primitives(int k_limbs, double limb_length = 0.7);
-/// \brief Torso capsule along x (from x = −0.8 to 0.8, radius 0.2) with
-/// `k_limbs` capsule limbs (radius 0.09 → 0.07, length `limb_length` from the
-/// torso surface) leaving the middle of the torso radially, evenly spread in
-/// the y–z plane (limb i at angle 2πi/k from +y, i.e. limb 0 points along +y).
+/// \brief Torso capsule along x (axis segment from x = −0.8 to 0.8, radius
+/// 0.2, so the torso surface ends at x = ±1.0) with `k_limbs` tapered capsule
+/// limbs (radius 0.09 → 0.07, length `limb_length` from the torso surface:
+/// the tip centre is 0.2 + `limb_length` from the torso axis, the tip surface
+/// 0.07 further) leaving the middle of the torso radially, evenly spread in
+/// the y–z plane: limb i points along (0, cos θᵢ, sin θᵢ), θᵢ = 2πi/k (limb 0
+/// along +y). About 25k faces for k = 4 (12k for k = 0, 31k for k = 6, 43k
+/// for k = 12) at the default voxel size.
 /// Expected skeleton: k + 2 ends (two torso ends and k limb tips), one
 /// junction region of degree k + 2 at the torso middle (none for k = 0), no
 /// loop. Genus 0. \throw InvalidInputError unless 0 <= k_limbs <= 12.
@@ -115,10 +123,10 @@ TriangleMesh make_limbed_body(int k_limbs, double limb_length = 0.7, const Shape
 /// Primitives of `make_quadruped`.
 std::vector<Primitive> quadruped_primitives();
 /// \brief Four-legged animal facing +x: ellipsoid torso (length 1.3) at
-/// height 0.75, four legs to the ground (feet at z ≈ 0.06, x = ±0.45,
-/// y = ±0.22), neck rising forward to an ellipsoid head (x ≈ 0.98, z ≈ 1.25),
-/// tail going back and down (tip x ≈ −1.2, z ≈ 0.55). Mirror-symmetric about
-/// y = 0. Expected skeleton: 6 ends (4 feet, head, tail tip), two junction
+/// height 0.75, four legs to the ground (foot centres at z = 0.06,
+/// x ≈ ±0.45, y = ±0.2; soles at z ≈ 0), neck rising forward to an ellipsoid
+/// head (centre x = 0.98, z = 1.25), tail going back and down (tip centre
+/// x = −1.2, z = 0.55). Mirror-symmetric about y = 0. Expected skeleton: 6 ends (4 feet, head, tail tip), two junction
 /// regions (shoulders: 2 front legs + neck + spine; hips: 2 hind legs + tail +
 /// spine), no loop. Genus 0.
 TriangleMesh make_quadruped(const ShapeOptions& opts = {});
@@ -141,9 +149,10 @@ TriangleMesh make_torus(double major = 0.5, double minor = 0.16, const ShapeOpti
 /// Primitives of `make_double_torus`.
 std::vector<Primitive> double_torus_primitives();
 /// \brief Two tori (major radius 0.38, tube 0.13) around z, centred at
-/// x = ±0.4 and fused where they overlap. Expected skeleton: two cycles
-/// sharing the middle (2 loops, 2 junctions of degree 3 where the rings meet,
-/// no end). Genus 2 (Euler characteristic −2).
+/// x = ±0.4, their tubes fused around x = 0 (a figure eight seen from above).
+/// Expected skeleton: two cycles meeting in the middle (2 loops, no end; the
+/// meeting is one degree-4 junction or two nearby degree-3 junctions).
+/// Genus 2 (Euler characteristic −2).
 TriangleMesh make_double_torus(const ShapeOptions& opts = {});
 
 /// Primitives of `make_octopus`.
@@ -151,9 +160,10 @@ std::vector<Primitive> octopus_primitives(int legs = 8);
 /// \brief Octopus: ellipsoid mantle (centre z = 0.55) over a spherical base,
 /// and `legs` tapered two-segment legs leaving the base radially, leg i along
 /// azimuth 2πi/legs from +x, going out and down to the ground then curling up
-/// slightly. The shape is invariant under rotations by 2π/legs about z (cyclic
-/// group C_legs; with the mirror planes between legs, dihedral D_legs): all
-/// legs are similar. Expected skeleton: legs + 1 ends (leg tips and the top of
+/// slightly. The shape is invariant under rotations by 2π/legs about z and
+/// under the vertical mirror planes through and between the legs (dihedral
+/// group D_legs; the sampling grid only has the square symmetries, so the
+/// mesh is symmetric up to about one voxel): all legs are similar. Expected skeleton: legs + 1 ends (leg tips and the top of
 /// the mantle), one junction region of degree legs + 1 at the base, no loop.
 /// Genus 0. \throw InvalidInputError unless 2 <= legs <= 12.
 TriangleMesh make_octopus(int legs = 8, const ShapeOptions& opts = {});
@@ -161,7 +171,7 @@ TriangleMesh make_octopus(int legs = 8, const ShapeOptions& opts = {});
 /// \brief Prop: straight stick (capsule) along x centred at the origin.
 /// Expected skeleton: a path with 2 ends, no junction, no loop. Genus 0.
 /// \throw InvalidInputError unless 0 < 2·radius < length.
-TriangleMesh make_stick(double length = 1.6, double radius = 0.07, const ShapeOptions& opts = {});
+TriangleMesh make_stick(double length = 1.6, double radius = 0.08, const ShapeOptions& opts = {});
 
 /// \brief Prop: box of outer size `size` (x, y, z) centred at the origin with
 /// edges rounded by `rounding`. Expected skeleton: a short path along the
@@ -191,7 +201,8 @@ TriangleMesh remove_faces(const TriangleMesh& mesh, const std::function<bool(int
 /// Faces whose centroid lies within `radius` of `center` (ascending ids), e.g. to punch a hole.
 std::vector<int> faces_within(const TriangleMesh& mesh, const Eigen::Vector3d& center, double radius);
 
-/// Signed volume enclosed by the faces (positive for closed outward-oriented meshes).
+/// Signed volume enclosed by the faces (positive for closed outward-oriented meshes;
+/// computed relative to the bounding-box centre, so exact for closed meshes anywhere).
 double mesh_signed_volume(const TriangleMesh& mesh);
 
 }  // namespace symcorr

@@ -41,6 +41,7 @@
 #include <vector>
 
 #include "symcorr/core/mesh.h"
+#include "symcorr/core/timer.h"
 
 namespace symcorr {
 
@@ -49,7 +50,7 @@ struct LevelSetOptions {
   double voxel_size_ratio = 1.0 / 150.0;  ///< voxel size as a fraction of the input bounding-box diagonal
   double iso_offset_voxels = 0.75;        ///< extracted surface = distance to the input of this many voxels (>= 0.5; larger seals larger holes)
   double min_component_area_ratio = 0.01; ///< drop output components with area < this × area of the largest one (0 keeps all)
-  long long max_voxels = 200000000;       ///< upper bound on the voxels of the (padded) bounding box; InvalidInputError beyond
+  long long max_voxels = 100000000;       ///< bound on the voxels of the padded bounding box (1 byte each, plus the sparse VDB grids; capped at 2·10⁹); InvalidInputError beyond
   int n_threads = 0;                      ///< worker threads for OpenVDB (0 = all available cores, 1 = serial)
 };
 
@@ -61,6 +62,7 @@ struct LevelSetProxy {
   int n_dropped_components = 0; ///< components removed by `min_component_area_ratio`
   int n_skipped_faces = 0;      ///< degenerate input faces ignored (repeated index or ~zero area)
   int n_repaired_edges = 0;     ///< quad diagonals switched to avoid creating a non-manifold edge
+  StageTimings timings;         ///< wall time of the stages (ms): "input", "distance", "flood_fill", "signed_field", "contour", "components"
 };
 
 /// \brief Rebuild `mesh` as the boundary of a voxelized solid (see the file

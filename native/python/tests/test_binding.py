@@ -1,0 +1,121 @@
+"""The Python binding: I/O, validation errors, skeleton extraction, geodesics."""
+import json
+import math
+
+import numpy as np
+import pytest
+
+
+def box(n=1.0):
+    V = np.array([[x, y, z] for x in (0, n) for y in (0, n) for z in (0, n)], float)
+    F = np.array([[0, 1, 3], [0, 3, 2], [4, 6, 7], [4, 7, 5], [0, 4, 5], [0, 5, 1],
+                  [2, 3, 7], [2, 7, 6], [0, 2, 6], [0, 6, 4], [1, 5, 7], [1, 7, 3]])
+    return V, F
+
+
+def test_exceptions_are_a_hierarchy(symcorr):
+    assert issubclass(symcorr.InvalidInputError, symcorr.Error)
+    assert issubclass(symcorr.InvalidInputError, ValueError)
+    assert issubclass(symcorr.IOError, OSError)
+    assert issubclass(symcorr.Error, RuntimeError)
+
+
+def test_read_missing_file_raises_oserror(symcorr):
+    with pytest.raises(OSError):
+        symcorr.read_mesh("/nonexistent/mesh.off")
+
+
+def test_round_trip_preserves_vertex_order(symcorr, tmp_path):
+    V, F = box()
+    perm = np.array([5, 2, 7, 0, 3, 6, 1, 4])
+    V2 = np.empty_like(V)
+    V2[perm] = V
+    F2 = perm[F]
+    p = str(tmp_path / "box.obj")
+    symcorr.write_mesh(p, V2, F2)
+    Vr, Fr = symcorr.read_mesh(p)
+    assert np.allclose(Vr, V2)
+    assert (Fr == F2).all()
+
+
+@pytest.mark.parametrize("bad", ["nan", "index", "shape", "empty"])
+def test_bad_arrays_raise_value_error(symcorr, bad):
+    V, F = box()
+    if bad == "nan":
+        V[2, 1] = np.nan
+    elif bad == "index":
+        F[0, 0] = 99
+    elif bad == "shape":
+        V = V[:, :2]
+    elif bad == "empty":
+        F = np.zeros((0, 3), int)
+    with pytest.raises(ValueError):
+        symcorr.validate_mesh(V, F)
+    with pytest.raises(ValueError):
+        symcorr.extract_skeleton(V, F)
+
+
+def test_validate_reports_open_mesh(symcorr):
+    V, F = box()
+    r = symcorr.validate_mesh(V, F[1:])
+    assert r["n_boundary_edges"] == 3 and not r["is_closed"]
+
+
+def test_heat_method_on_box_is_bounded_by_edge_paths(symcorr):
+    V, F = box()
+    solver = symcorr.HeatMethodSolver(V, F)
+    d = solver.distance([0])
+    assert d[0] == pytest.approx(0.0, abs=1e-9)
+    # Opposite corner of a unit cube: geodesic sqrt(5) ~ 2.236 (unfolded), edge path <= 3.
+    assert math.sqrt(3) - 1e-9 <= d[7] <= 3.0
+    D = solver.distances([0, 7])
+    assert D.shape == (8, 2)
+    with pytest.raises(ValueError):
+        solver.distance([100])
+
+
+def test_skeleton_of_generated_shape_from_cli_demo(symcorr, cli, tmp_path):
+    import subprocess
+
+    out = tmp_path / "demo"
+    r = subprocess.run([cli, "demo", "--out", str(out)], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    V, F = symcorr.read_mesh(str(out / "quadruped.obj"))
+    sk, info = symcorr.extract_skeleton(V, F)
+    assert sk.kinds.count("end") == 6
+    assert len(sk.vertex_node) == len(V)
+    assert set(info["timings_ms"]) >= {"validate", "contract"}
+    # Same skeleton as the CLI wrote (determinism across processes).
+    with open(out / "quadruped.skeleton.json") as f:
+        cli_sk = json.load(f)
+    assert len(cli_sk["nodes"]) == sk.n_nodes
+    assert cli_sk["vertex_node"] == list(sk.vertex_node)
+    # JSON round trip through the binding.
+    sk2 = symcorr.Skeleton.from_json(sk.to_json())
+    assert sk2.n_nodes == sk.n_nodes and (sk2.edges == sk.edges).all()
+    # All-pairs skeleton distances are symmetric and zero on the diagonal.
+    D = symcorr.skeleton_distances(sk)
+    assert np.allclose(D, D.T) and np.allclose(np.diag(D), 0)
+
+
+def test_progress_callback_is_called(symcorr, tmp_path, cli):
+    import subprocess
+
+    out = tmp_path / "demo"
+    subprocess.run([cli, "demo", "--out", str(out)], check=True, capture_output=True)
+    V, F = symcorr.read_mesh(str(out / "humanoid.obj"))
+    seen = []
+    sk, _ = symcorr.extract_skeleton(V, F, progress=lambda stage, f: seen.append((stage, f)))
+    assert seen and seen[-1][1] == 1.0
+    assert sk.kinds.count("end") == 5
+
+
+def test_edited_skeleton_remaps_vertices(symcorr):
+    V, F = box(2.0)
+    sk = symcorr.Skeleton.from_json(json.dumps({
+        "nodes": [{"id": 0, "position": [1, 1, 0.2]}, {"id": 1, "position": [1, 1, 1.8]}],
+        "edges": [[0, 1]]}))
+    sk.remap(V, F)
+    vn = np.array(sk.vertex_node)
+    assert (vn[V[:, 2] == 0] == 0).all() and (vn[V[:, 2] == 2] == 1).all()
+    assert np.all(np.array(sk.radius) > 0)

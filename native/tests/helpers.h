@@ -1,0 +1,53 @@
+#pragma once
+// Shared test helpers: benchmark-data location, landmark readers, small meshes.
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "symcorr/core/mesh.h"
+
+namespace symcorr::test {
+
+/// Directory of the shared benchmark data: $SYMCORR_DATA, else ../shared/data beside the repo.
+inline std::string data_dir() {
+  if (const char* env = std::getenv("SYMCORR_DATA")) return env;
+#ifdef SYMCORR_DEFAULT_DATA_DIR
+  return SYMCORR_DEFAULT_DATA_DIR;
+#else
+  return "../shared/data";
+#endif
+}
+
+inline bool has_data() { return std::filesystem::exists(data_dir() + "/README.md"); }
+
+/// First integer of each non-empty line (landmark vertex ids of .vts / .pid files, 0-based).
+inline std::vector<int> read_landmark_ids(const std::string& path) {
+  std::ifstream is(path);
+  std::vector<int> ids;
+  std::string line;
+  while (std::getline(is, line)) {
+    std::istringstream ls(line);
+    int v;
+    if (ls >> v) ids.push_back(v);
+  }
+  return ids;
+}
+
+/// A unique temporary file path under the system temp dir.
+inline std::string temp_path(const std::string& name) {
+  const auto dir = std::filesystem::temp_directory_path() / "symcorr_tests";
+  std::filesystem::create_directories(dir);
+  return (dir / name).string();
+}
+
+/// Write `text` to a temp file and return its path.
+inline std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string p = temp_path(name);
+  std::ofstream(p) << text;
+  return p;
+}
+
+}  // namespace symcorr::test
