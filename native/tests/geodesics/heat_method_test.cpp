@@ -617,37 +617,5 @@ TEST(HeatMethodTest, real_meshes_match_exact_geodesics) {
   }
 }
 
-// ---------------------------------------------------------------------------
-// Timing (not part of the default run: --gtest_also_run_disabled_tests)
-// ---------------------------------------------------------------------------
-
-TEST(HeatMethodTest, DISABLED_timing_icosphere6_20_sources) {
-  const TriangleMesh m = make_icosphere(6);
-  using clock = std::chrono::steady_clock;
-  auto ms = [](clock::duration d) { return std::chrono::duration<double, std::milli>(d).count(); };
-  std::vector<int> s;
-  for (int i = 0; i < 20; ++i) s.push_back((i * 2003) % m.n_vertices());
-  const auto t0 = clock::now();
-  const HeatMethodSolver solver(m);  // serial
-  const auto t1 = clock::now();
-  const Eigen::MatrixXd D = solver.distances(s);
-  const auto t2 = clock::now();
-  const Eigen::VectorXd d0 = solver.distance(s[0]);
-  const auto t3 = clock::now();
-  HeatMethodOptions par;
-  par.num_threads = 2;
-  const HeatMethodSolver solver2(m, par);
-  const auto t4 = clock::now();
-  const Eigen::MatrixXd D2 = solver2.distances(s);
-  const auto t5 = clock::now();
-  std::cout << "[ timing ] icosphere(6): " << m.n_vertices() << " V, " << m.n_faces() << " F\n"
-            << "  construction (assembly + 2 factorizations): " << ms(t1 - t0) << " ms\n"
-            << "  distances(20), 1 thread: " << ms(t2 - t1) << " ms = " << ms(t2 - t1) / 20 << " ms/source\n"
-            << "  distances(20), 2 threads: " << ms(t5 - t4) << " ms = " << ms(t5 - t4) / 20 << " ms/source\n"
-            << "  distance(1 source): " << ms(t3 - t2) << " ms\n";
-  EXPECT_LT((D - D2).cwiseAbs().maxCoeff(), 1e-9);
-  EXPECT_LT((D.col(0) - d0).cwiseAbs().maxCoeff(), 1e-9);
-}
-
 }  // namespace
 }  // namespace symcorr
