@@ -54,5 +54,6 @@ int run_guarded(const std::string& command, const std::function<int()>& body);
 int cmd_skeleton(int argc, char** argv);
 int cmd_info(int argc, char** argv);
 int cmd_demo(int argc, char** argv);
+int cmd_match(int argc, char** argv);
 
 }  // namespace symcorr::cli

@@ -22,8 +22,10 @@ const char* kHelp =
     "      --obj FILE             also write the skeleton as an OBJ polyline\n"
     "      --proxy auto|level-set proxy strategy (default auto)\n"
     "      --target-vertices N    decimate proxies to about N vertices, 0 = never (default 3000)\n"
-    "      --spur-ratio R         remove end branches shorter than R x bbox diagonal (default 0.02)\n"
+    "      --spur-ratio R         remove end branches shorter than R x bbox diagonal (default 0.01)\n"
     "      --merge-ratio R        contract edges shorter than R x bbox diagonal (default 0.004)\n"
+    "      --junction-merge F     contract junction-junction paths shorter than F x junction radius (default 1)\n"
+    "      --spur-extent F        remove end branches reaching less than F x junction radius (default 1.2)\n"
     "      --no-medial            disable medial centring (faster, less centred)\n"
     "      --quality Q            CGAL quality_speed_tradeoff (default 0.1)\n"
     "      --max-iterations N     CGAL contraction iteration cap (default 500)\n"
@@ -43,7 +45,7 @@ int cmd_skeleton(int argc, char** argv) {
   return run_guarded("skeleton", [&]() -> int {
     Args args(argc, argv, 2,
               {"-o", "--output", "--obj", "--proxy", "--target-vertices", "--spur-ratio", "--merge-ratio",
-               "--quality", "--max-iterations"},
+               "--quality", "--max-iterations", "--junction-merge", "--spur-extent"},
               {"-v", "--verbose", "-h", "--help", "--no-medial"});
     if (args.has("-h") || args.has("--help")) {
       std::cout << kHelp;
@@ -63,6 +65,8 @@ int cmd_skeleton(int argc, char** argv) {
     opt.cleanup.spur_length_ratio = args.get_double("--spur-ratio", opt.cleanup.spur_length_ratio);
     opt.cleanup.merge_length_ratio = args.get_double("--merge-ratio", opt.cleanup.merge_length_ratio);
     opt.mcf.quality_speed_tradeoff = args.get_double("--quality", opt.mcf.quality_speed_tradeoff);
+    opt.cleanup.junction_merge_factor = args.get_double("--junction-merge", opt.cleanup.junction_merge_factor);
+    opt.cleanup.spur_radius_factor = args.get_double("--spur-extent", opt.cleanup.spur_radius_factor);
     opt.mcf.max_iterations = args.get_int("--max-iterations", opt.mcf.max_iterations);
     if (args.has("--no-medial")) opt.mcf.is_medially_centered = false;
     if (opt.proxy_target_vertices < 0) throw UsageError("--target-vertices must be >= 0");

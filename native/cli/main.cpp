@@ -11,6 +11,7 @@ const char* kUsageText =
     "\n"
     "commands:\n"
     "  skeleton MESH [-o skel.json] [--obj skel.obj]   extract a curve skeleton\n"
+    "  match SOURCE TARGET [-o result.json]            feature-node correspondence (thesis / electors)\n"
     "  info MESH                                       validate a mesh and print its topology\n"
     "  demo [--out DIR]                                skeletons of two generated shapes\n"
     "\n"
@@ -32,6 +33,7 @@ int main(int argc, char** argv) {
   const std::string cmd = argv[1];
   if (cmd == "skeleton") return cmd_skeleton(argc, argv);
   if (cmd == "info") return cmd_info(argc, argv);
+  if (cmd == "match") return cmd_match(argc, argv);
   if (cmd == "demo") return cmd_demo(argc, argv);
   std::cerr << "symcorr: unknown command '" << cmd << "'\n" << kUsageText;
   return ExitCode::kUsage;

@@ -125,7 +125,7 @@ void bind_skeleton(py::module_& m) {
         return py::make_tuple(res.skeleton, info);
       },
       py::arg("vertices"), py::arg("faces"), py::arg("proxy") = "auto", py::arg("target_vertices") = 3000,
-      py::arg("spur_ratio") = 0.02, py::arg("merge_ratio") = 0.004, py::arg("min_component_area_ratio") = 0.01,
+      py::arg("spur_ratio") = 0.01, py::arg("merge_ratio") = 0.004, py::arg("min_component_area_ratio") = 0.01,
       py::arg("medially_centered") = true, py::arg("quality") = 0.1, py::arg("max_iterations") = 500,
       py::arg("progress") = py::none(),
       "Extract the curve skeleton; returns (Skeleton, info dict with timings_ms, messages, components).");

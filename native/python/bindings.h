@@ -21,5 +21,6 @@ void bind_core(py::module_& m);
 void bind_io(py::module_& m);
 void bind_skeleton(py::module_& m);
 void bind_geodesics(py::module_& m);
+void bind_match(py::module_& m);
 
 }  // namespace symcorr::python

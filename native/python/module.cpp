@@ -7,4 +7,5 @@ PYBIND11_MODULE(_native, m) {
   symcorr::python::bind_io(m);
   symcorr::python::bind_skeleton(m);
   symcorr::python::bind_geodesics(m);
+  symcorr::python::bind_match(m);
 }

@@ -5,8 +5,14 @@ adds small conveniences. Every function raises a subclass of ``symcorr.Error``
 on bad input (``InvalidInputError`` is also a ``ValueError``, ``IOError`` an
 ``OSError``) and never crashes the interpreter.
 """
+import json as _json
+
+import numpy as _np
+
+from . import _native
 from ._native import (  # noqa: F401
     Error,
+    PreparedShape,
     HeatMethodSolver,
     InvalidInputError,
     IOError,
@@ -31,3 +37,35 @@ def skeleton_of_file(path, **options):
     vertices, faces = read_mesh(path)
     skeleton, info = extract_skeleton(vertices, faces, **options)
     return vertices, faces, skeleton, info
+
+
+def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, name=""):
+    """Per-shape preprocessing (skeleton, symmetry, structure, MDS, IC table), reusable across matches.
+
+    ``mesh`` is a ``(vertices, faces)`` pair of arrays or a file path. Prepare with the
+    same ``mode`` you match with: electors mode skips symmetry and diagnosis.
+    """
+    if isinstance(mesh, str):
+        name = name or mesh
+        mesh = read_mesh(mesh)
+    vertices, faces = mesh
+    return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name)
+
+
+def match(source, target, mode="thesis", partial=True, orientation=True, max_tree_nodes=300000, disable=()):
+    """Match two shapes; each is a PreparedShape, a (vertices, faces) pair or a file path.
+
+    Returns the result as a dict with the fields of the ``symcorr.match/1`` JSON format;
+    ``matches`` also comes as numpy arrays under ``match_pairs`` (#M×2 feature ids) and
+    ``match_scores``.
+    """
+    if not isinstance(source, PreparedShape):
+        source = prepare(source, mode=mode)
+    if not isinstance(target, PreparedShape):
+        target = prepare(target, mode=mode)
+    text = _native._match_prepared(source, target, mode, partial, orientation, max_tree_nodes, list(disable))
+    result = _json.loads(text)
+    m = result["matches"]
+    result["match_pairs"] = _np.array([[x["source"], x["target"]] for x in m], dtype=int).reshape(-1, 2)
+    result["match_scores"] = _np.array([x["score"] for x in m], dtype=float)
+    return result

@@ -1,6 +1,7 @@
 #include "symcorr/skeleton/decimate_tracked.h"
 
 #include <OpenMesh/Tools/Decimater/DecimaterT.hh>
+#include <OpenMesh/Tools/Decimater/ModAspectRatioT.hh>
 #include <OpenMesh/Tools/Decimater/ModNormalFlippingT.hh>
 #include <OpenMesh/Tools/Decimater/ModQuadricT.hh>
 #include <cstdlib>
@@ -32,7 +33,7 @@ class ModTrackT : public OpenMesh::Decimater::ModBaseT<MeshT> {
 
 }  // namespace
 
-DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices) {
+DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices, double max_aspect_ratio) {
   DecimatedMesh out;
   if (target_vertices <= 0 || mesh.n_vertices() <= target_vertices) {
     out.mesh = mesh;
@@ -50,11 +51,14 @@ DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices) {
   OpenMesh::Decimater::ModQuadricT<OMesh>::Handle quadric;
   OpenMesh::Decimater::ModNormalFlippingT<OMesh>::Handle normal_flip;
   typename ModTrackT<OMesh>::Handle track;
+  OpenMesh::Decimater::ModAspectRatioT<OMesh>::Handle aspect;
   dec.add(quadric);
-  if (std::getenv("SYMCORR_NO_NF") == nullptr) dec.add(normal_flip);
+  if (max_aspect_ratio > 0) dec.add(aspect);
+  dec.add(normal_flip);
   dec.add(track);
   dec.module(quadric).unset_max_err();
-  if (std::getenv("SYMCORR_NO_NF") == nullptr) dec.module(normal_flip).set_max_normal_deviation(60.0);
+  dec.module(normal_flip).set_max_normal_deviation(60.0);
+  if (max_aspect_ratio > 0) dec.module(aspect).set_aspect_ratio(static_cast<float>(max_aspect_ratio));
   if (!dec.initialize()) throw TopologyError("cannot initialize the decimater");
   dec.decimate_to(static_cast<size_t>(target_vertices));
   std::vector<int> idx;

@@ -87,7 +87,7 @@ Skeleton skeletonize_piece(const ProxyPiece& piece, const std::vector<int>& sub_
                            const TriangleMesh& mesh, int component, const SkeletonOptions& opt,
                            StageTimings& timings, int& proxy_vertices) {
   ScopedStageTimer t_dec(timings, "decimate");
-  const DecimatedMesh dec = decimate_tracked(piece.mesh, opt.proxy_target_vertices);
+  const DecimatedMesh dec = decimate_tracked(piece.mesh, opt.proxy_target_vertices, opt.decimation_max_aspect);
   t_dec.stop();
   proxy_vertices += dec.mesh.n_vertices();
   ScopedStageTimer t_mcf(timings, "contract");
@@ -310,8 +310,11 @@ SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions&
   for (int v = 0; v < mesh.n_vertices(); ++v)
     if (all.vertex_node[v] < 0) all.vertex_node[v] = nodes.nearest(mesh.V.row(v).transpose());
   normalize_skeleton(all);
-  update_node_radii(all, mesh);
   t_join.stop();
+  ScopedStageTimer t_refine(res.timings, "refine_map");
+  refine_vertex_node_map(all, mesh);
+  update_node_radii(all, mesh);
+  t_refine.stop();
   report_progress(opt.progress, "skeleton", 1.0);
   res.skeleton = std::move(all);
   return res;

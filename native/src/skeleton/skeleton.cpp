@@ -172,6 +172,44 @@ void update_node_radii(Skeleton& skel, const TriangleMesh& mesh) {
   }
 }
 
+int refine_vertex_node_map(Skeleton& skel, const TriangleMesh& mesh, int max_iterations) {
+  const int nv = mesh.n_vertices();
+  if (static_cast<int>(skel.vertex_node.size()) != nv || skel.n_nodes() == 0) return 0;
+  std::vector<std::vector<int>> nb(nv);
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = mesh.F(f, k), b = mesh.F(f, (k + 1) % 3);
+      if (a == b) continue;
+      nb[a].push_back(b);
+      nb[b].push_back(a);
+    }
+  int changed_total = 0;
+  std::vector<int> next = skel.vertex_node;
+  for (int it = 0; it < max_iterations; ++it) {
+    int changed = 0;
+    for (int v = 0; v < nv; ++v) {
+      const Eigen::RowVector3d p = mesh.V.row(v);
+      int best = skel.vertex_node[v];
+      double best_d = (p - skel.positions.row(best)).squaredNorm();
+      for (int u : nb[v]) {
+        const int c = skel.vertex_node[u];
+        if (c == best) continue;
+        const double d = (p - skel.positions.row(c)).squaredNorm();
+        if (d < best_d || (d == best_d && c < best)) {
+          best_d = d;
+          best = c;
+        }
+      }
+      next[v] = best;
+      changed += best != skel.vertex_node[v];
+    }
+    skel.vertex_node = next;  // Jacobi-style sweep: independent of vertex order
+    changed_total += changed;
+    if (changed == 0) break;
+  }
+  return changed_total;
+}
+
 void remap_skeleton_to_mesh(Skeleton& skel, const TriangleMesh& mesh) {
   const int n = skel.n_nodes();
   if (n == 0) throw InvalidInputError("cannot map a skeleton without nodes to the mesh");

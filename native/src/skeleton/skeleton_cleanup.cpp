@@ -111,6 +111,9 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
   const double spur_len = o.spur_length_ratio * D;
   while (true) {
     const std::vector<double> rad = radii();
+    std::vector<std::vector<int>> verts_of(n);
+    for (size_t v = 0; v < skel.vertex_node.size(); ++v)
+      if (skel.vertex_node[v] >= 0) verts_of[g.find(skel.vertex_node[v])].push_back(static_cast<int>(v));
     struct Spur {
       double length;
       int junction;
@@ -139,8 +142,11 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
       }
       if (!ok || g.degree(cur) < 3) continue;  // a plain path or a joint: not a spur
       sp.junction = cur;
-      const double limit = std::max(spur_len, o.spur_radius_factor * rad[cur]);
-      if (sp.length < limit) spurs.push_back(std::move(sp));
+      double extent = 0.0;
+      for (int x : sp.nodes)
+        for (int v : verts_of[x])
+          extent = std::max(extent, (mesh.V.row(v).transpose() - g.pos[cur]).norm());
+      if (sp.length < spur_len || extent < o.spur_radius_factor * rad[cur]) spurs.push_back(std::move(sp));
     }
     if (spurs.empty()) break;
     std::sort(spurs.begin(), spurs.end(), [](const Spur& a, const Spur& b) {
@@ -162,7 +168,50 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
     if (removed_this_pass == 0) break;
   }
 
-  // 3. Compact.
+  // 3. Junction merging: contract short junction-to-junction paths, shortest first.
+  if (o.junction_merge_factor > 0) {
+    while (true) {
+      const std::vector<double> rad = radii();
+      double best = std::numeric_limits<double>::infinity();
+      std::vector<int> best_path;
+      for (int a = 0; a < n; ++a) {
+        if (!g.alive[a] || g.degree(a) < 3) continue;
+        for (int first : g.adj[a]) {
+          if (g.is_joint(a, first)) continue;
+          std::vector<int> path = {a};
+          int prev = a, cur = first;
+          double len = (g.pos[a] - g.pos[cur]).norm();
+          bool ok = true;
+          while (g.degree(cur) == 2) {
+            path.push_back(cur);
+            int next = -1;
+            for (int x : g.adj[cur])
+              if (x != prev) next = x;
+            if (next < 0 || g.is_joint(cur, next)) {
+              ok = false;
+              break;
+            }
+            len += (g.pos[cur] - g.pos[next]).norm();
+            prev = cur;
+            cur = next;
+          }
+          if (!ok || cur == a || g.degree(cur) < 3 || cur < a) continue;
+          path.push_back(cur);
+          const double limit = o.junction_merge_factor * std::max(rad[a], rad[cur]);
+          if (len < limit && len < best) {
+            best = len;
+            best_path = path;
+          }
+        }
+      }
+      if (best_path.empty()) break;
+      const int keep = best_path.front();
+      for (size_t k = 1; k < best_path.size(); ++k) g.merge(keep, best_path[k], true);
+      ++stats.merged_junctions;
+    }
+  }
+
+  // 4. Compact.
   std::vector<int> new_id(n, -1);
   int m = 0;
   for (int i = 0; i < n; ++i)

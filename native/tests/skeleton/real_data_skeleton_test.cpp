@@ -1,6 +1,7 @@
 // Real-data checks on ../shared/data (skipped when the data is absent):
-// every extremity landmark has a skeleton end node whose surface vertices
-// come within 0.1·sqrt(area) of it, measured geodesically (heat method).
+// every extremity landmark has a skeleton end node whose surface vertices (its
+// own, or its tip vertex) come within 0.1·sqrt(area) of it, measured
+// geodesically (heat method).
 #include <gtest/gtest.h>
 
 #include <cctype>
@@ -8,6 +9,7 @@
 #include <limits>
 
 #include "helpers.h"
+#include "symcorr/features/feature_nodes.h"
 #include "symcorr/geodesics/heat_method.h"
 #include "symcorr/io/read_mesh.h"
 #include "symcorr/skeleton/extract_skeleton.h"
@@ -42,8 +44,11 @@ TEST_P(ExtremityCoverage, every_tip_landmark_has_a_nearby_end_node) {
     ASSERT_LT(row, static_cast<int>(lm.size()));
     const Eigen::VectorXd d = heat.distance(lm[row]);
     double best = std::numeric_limits<double>::infinity();
+    // An end node's surface: its own vertices and its tip vertex (feature_surface_vertex).
     for (int v = 0; v < mesh.n_vertices(); ++v)
       if (s.kind[s.vertex_node[v]] == NodeKind::End) best = std::min(best, d[v]);
+    for (int i = 0; i < s.n_nodes(); ++i)
+      if (s.kind[i] == NodeKind::End) best = std::min(best, d[feature_surface_vertex(s, mesh, i)]);
     EXPECT_LE(best, tol) << c.mesh << ": landmark row " << row << " (vertex " << lm[row]
                          << ") is " << best / std::sqrt(surface_area(mesh)) << "·sqrt(area) from every end node";
   }

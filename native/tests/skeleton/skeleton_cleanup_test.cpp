@@ -61,7 +61,7 @@ TEST(SkeletonCleanupTest, long_branches_survive_and_radius_rule_applies) {
   SkeletonCleanupOptions o;
   o.merge_length_ratio = 0.0;
   o.spur_length_ratio = 0.0;
-  o.spur_radius_factor = 1.0;  // spur (0.15 long) is shorter than the junction radius (0.3)
+  o.spur_radius_factor = 1.5;  // the spur's surface reaches 0.34 from the junction < 1.5 × its radius 0.3
   cleanup_skeleton(s, mesh, 10.0, o);
   EXPECT_EQ(symcorr::test::count_kind(s, NodeKind::End), 3);
   EXPECT_EQ(s.n_nodes(), 15);

@@ -34,6 +34,7 @@ struct SkeletonOptions {
   SkeletonCleanupOptions cleanup;          ///< spur / duplicate removal thresholds
   ProxyMode proxy_mode = ProxyMode::Auto;  ///< proxy strategy; default Auto
   int proxy_target_vertices = 3000;        ///< decimate each proxy to about this many vertices (0 = never); default 3000
+  double decimation_max_aspect = 5.0;      ///< refuse decimation collapses creating triangles of higher aspect ratio; default 5
   int max_hole_edges = 400;                ///< holes with more boundary edges go to the level-set path; default 400
   double level_set_voxel_ratio = 1.0 / 150.0;  ///< voxel size of the level-set proxy, × D; default 1/150
   double min_component_area_ratio = 0.01;  ///< components below this fraction of the total area get no skeleton

@@ -81,6 +81,13 @@ void normalize_skeleton(Skeleton& skel);
 /// \throw InvalidInputError when the skeleton has no nodes.
 void remap_skeleton_to_mesh(Skeleton& skel, const TriangleMesh& mesh);
 
+/// \brief Local correction of the vertex→node map: each vertex may take the
+/// node of a surface neighbour when that node is closer (Euclidean) than its
+/// own; repeated up to `max_iterations` sweeps (one ring per sweep). Fixes
+/// patches carried to a far node by decimation while never jumping across
+/// surfaces that are not connected. Returns the number of vertices changed.
+int refine_vertex_node_map(Skeleton& skel, const TriangleMesh& mesh, int max_iterations = 30);
+
 /// \brief Recompute radii from the current `vertex_node` map.
 void update_node_radii(Skeleton& skel, const TriangleMesh& mesh);
 

@@ -1,0 +1,121 @@
+// `symcorr match SOURCE TARGET`: feature-node correspondence between two meshes.
+#include <iomanip>
+#include <iostream>
+
+#include "cli_common.h"
+#include "symcorr/io/match_json.h"
+#include "symcorr/io/read_mesh.h"
+#include "symcorr/io/skeleton_json.h"
+#include "symcorr/pipeline/match.h"
+
+namespace symcorr::cli {
+namespace {
+
+const char* kHelp =
+    "usage: symcorr match SOURCE TARGET [options]\n"
+    "\n"
+    "Find a (possibly partial) correspondence between the skeleton feature nodes of two\n"
+    "meshes and write it as JSON (format symcorr.match/1, docs/match_format.md).\n"
+    "\n"
+    "options:\n"
+    "  -o, --output FILE            result JSON (default: match.json)\n"
+    "      --source-skeleton FILE   use this skeleton JSON for SOURCE instead of extracting one\n"
+    "      --target-skeleton FILE   same for TARGET\n"
+    "      --mode thesis|electors   method (default thesis; electors = Au et al. 2010 baseline)\n"
+    "      --no-partial             every feature must be matched\n"
+    "      --no-orientation         disable the left/right orientation test\n"
+    "      --no-symmetry            disable symmetry detection (and its tests)\n"
+    "      --no-diagnosis           disable the structure diagnosis\n"
+    "      --disable TEST[,TEST]    switch off pruning tests: kind centricity trunk_distance path_length\n"
+    "                               path_radius topology symmetry spatial orientation bound\n"
+    "      --max-tree-nodes N       search node budget (default 300000)\n"
+    "      --explain                per-stage counts and timings on stdout\n"
+    "  -v, --verbose                progress on stderr\n"
+    "  -h, --help                   this help\n";
+
+}  // namespace
+
+int cmd_match(int argc, char** argv) {
+  return run_guarded("match", [&]() -> int {
+    Args args(argc, argv, 2,
+              {"-o", "--output", "--source-skeleton", "--target-skeleton", "--mode", "--disable", "--max-tree-nodes"},
+              {"-h", "--help", "--explain", "-v", "--verbose", "--no-partial", "--no-orientation", "--no-symmetry",
+               "--no-diagnosis"});
+    if (args.has("-h") || args.has("--help")) {
+      std::cout << kHelp;
+      return kOk;
+    }
+    if (args.positional().size() != 2) throw UsageError("expected SOURCE and TARGET meshes");
+    const std::string mode_name = args.get("--mode", "thesis");
+    MatchMode mode;
+    if (mode_name == "thesis") mode = MatchMode::Thesis;
+    else if (mode_name == "electors") mode = MatchMode::Electors;
+    else throw UsageError("--mode must be thesis or electors");
+    MatchOptions opt = MatchOptions::for_mode(mode);
+    opt.search.partial = !args.has("--no-partial");
+    if (args.has("--no-orientation")) opt.search.enabled[static_cast<int>(PruneTest::Orientation)] = false;
+    if (args.has("--no-symmetry")) opt.prepare.use_symmetry = false;
+    if (args.has("--no-diagnosis")) opt.prepare.use_diagnosis = false;
+    opt.search.max_tree_nodes = args.get_int("--max-tree-nodes", static_cast<int>(opt.search.max_tree_nodes));
+    if (opt.search.max_tree_nodes <= 0) throw UsageError("--max-tree-nodes must be > 0");
+    if (args.has("--disable")) {
+      std::string list = args.get("--disable") + ",";
+      for (size_t pos = 0, next; (next = list.find(',', pos)) != std::string::npos; pos = next + 1) {
+        const std::string name = list.substr(pos, next - pos);
+        if (name.empty()) continue;
+        bool found = false;
+        for (int t = 0; t < kPruneTestCount; ++t)
+          if (name == prune_test_name(static_cast<PruneTest>(t))) {
+            opt.search.enabled[t] = false;
+            found = true;
+          }
+        if (!found) throw UsageError("unknown test '" + name + "' in --disable");
+      }
+    }
+    const bool verbose = args.has("-v") || args.has("--verbose");
+    if (verbose)
+      opt.prepare.progress = opt.progress = [](const std::string& stage, double f) {
+        std::cerr << "[symcorr] " << stage << " " << std::fixed << std::setprecision(0) << 100 * f << "%" << std::endl;
+      };
+    const std::string src = args.positional()[0], tgt = args.positional()[1];
+    StageTimings read_t;
+    ScopedStageTimer t_read(read_t, "read");
+    const TriangleMesh A = read_mesh(src), B = read_mesh(tgt);
+    Skeleton sa, sb;
+    const bool has_sa = args.has("--source-skeleton"), has_sb = args.has("--target-skeleton");
+    if (has_sa) sa = read_skeleton_json(args.get("--source-skeleton"));
+    if (has_sb) sb = read_skeleton_json(args.get("--target-skeleton"));
+    t_read.stop();
+    PreparedShape P, Q;
+    MatchResult r = match_meshes(A, B, opt, &P, &Q, has_sa ? &sa : nullptr, has_sb ? &sb : nullptr);
+    StageTimings all = read_t;
+    all.merge(r.timings);
+    r.timings = all;
+    const std::string out = args.get("--output", args.get("-o", "match.json"));
+    write_match_json(out, match_to_json(P, Q, r, src, tgt, mode_name));
+    std::cout << src << " -> " << tgt << ": " << r.matches.size() << " matches (" << mode_name << ") -> " << out
+              << (r.reason.empty() ? "" : "  [" + r.reason + "]") << "\n";
+    if (args.has("--explain")) {
+      for (const auto* S : {&P, &Q}) {
+        std::cout << (S == &P ? "source" : "target") << ": " << S->n_features() << " feature nodes, "
+                  << S->symmetry.axes.size() << " symmetry axes, " << S->symmetry.pairs.size() << " symmetry pairs, "
+                  << S->symmetry.groups.size() << " groups, " << S->structure.core_nodes.size() << " core nodes, "
+                  << S->structure.weak_connecters.size() << " weak connecters, " << S->structure.n_parts
+                  << " sub-skeletons\n";
+        for (const auto& m : S->messages) std::cout << "  note: " << m << "\n";
+      }
+      std::cout << "search: " << r.search.visited << " tree nodes visited, " << r.search.leaves << " leaves, "
+                << r.candidates << " candidates, " << r.electors << " electors, best path " << r.search.best_matches
+                << " matches" << (r.search.budget_hit ? " (node budget hit)" : "") << "\n  pruned:";
+      for (int t = 0; t < kPruneTestCount; ++t)
+        std::cout << " " << prune_test_name(static_cast<PruneTest>(t)) << "=" << r.search.pruned[t];
+      std::cout << "\nSA iteration: " << r.sa.iterations << " rounds, " << r.sa.accepted << " accepted, ICD "
+                << r.sa.icd << "\n";
+      for (const auto& m : r.messages) std::cout << "note: " << m << "\n";
+      std::cout << "timings:\n" << format_timings(r.timings);
+    }
+    return kOk;
+  });
+}
+
+}  // namespace symcorr::cli

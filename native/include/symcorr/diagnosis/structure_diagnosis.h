@@ -1,0 +1,62 @@
+#pragma once
+/// \file structure_diagnosis.h
+/// \brief Structure diagnosis (thesis 3.3): core paths, weak connecters, sub-skeletons.
+/// \ingroup diagnosis
+///
+/// - **Core paths / core nodes**: the symmetry axes and the junctions on them.
+/// - **Joint edges** (edges that join separate mesh components, see
+///   extract_skeleton) are weak connecters from the start.
+/// - **Components scoping**: every node is dominated by its nearest core path
+///   (multi-source Dijkstra along the skeleton). An edge between nodes
+///   dominated by different core paths is a weak connecter; its end nodes are
+///   critical connected nodes and become feature nodes.
+/// - **Unity adjusting**: for every symmetric pair (a, b) of junctions/ends,
+///   links at `a` with no counterpart at `b` (compared by length and radius)
+///   are glued-on parts: `a` is a gluing point and the first edge of each such
+///   link a weak connecter.
+/// - **Genus reduction**: every cycle through a core node ("core loop") gets a
+///   gluing point — the loop's feature node farthest from the core relative to
+///   its breadth (distance / radius) — and its thinner loop edge becomes a weak connecter.
+/// - **Sub-skeletons**: the connected parts left after removing the weak
+///   connecters (used by the search ordering, centricity and the MDS).
+
+#include <array>
+#include <vector>
+
+#include "symcorr/skeleton/skeleton.h"
+#include "symcorr/symmetry/symmetry_detector.h"
+
+namespace symcorr {
+
+/// Switches and thresholds of the diagnosis.
+struct DiagnosisOptions {
+  bool components_scoping = true;   ///< weak connecters between the domains of different core paths; default on
+  bool unity_adjusting = true;      ///< weak connecters at topology differences of symmetric parts; default on
+  bool genus_reduction = true;      ///< break loops through core nodes; default on
+  double unity_length_tolerance = 0.35;  ///< links of symmetric junctions match when their lengths differ by less; default 0.35
+};
+
+/// Result of `diagnose_structure`. Node arrays have #N entries, edge arrays #E.
+struct StructureInfo {
+  std::vector<std::vector<int>> core_paths;        ///< node sequences (from the symmetry axes)
+  std::vector<int> core_nodes;                     ///< junctions on core paths (sorted)
+  std::vector<int> core_of;                        ///< #N dominating core path, -1 when there is none
+  std::vector<double> trunk_distance;              ///< #N distance to the nearest dominating core node (+inf if none)
+  std::vector<bool> weak_edge;                     ///< #E weak connecter flags
+  std::vector<std::array<int, 2>> weak_connecters; ///< weak connecters as node pairs
+  std::vector<int> critical_nodes;                 ///< critical connected nodes (sorted, unique)
+  std::vector<int> gluing_points;                  ///< gluing points (sorted, unique)
+  std::vector<int> part;                           ///< #N sub-skeleton id after breaking weak connecters
+  int n_parts = 0;                                 ///< number of sub-skeletons
+  std::vector<int> promoted;                       ///< nodes that became feature nodes (were regular)
+};
+
+/// \brief Diagnose the structure of `skel` from its symmetry (see the file comment).
+/// `is_feature` (#N) is updated with promoted nodes.
+StructureInfo diagnose_structure(const Skeleton& skel, const SymmetryInfo& symmetry, std::vector<bool>& is_feature,
+                                 const DiagnosisOptions& options = {});
+
+/// Connected parts of `skel` when the edges flagged in `blocked` are removed; returns the count.
+int skeleton_parts(const Skeleton& skel, const std::vector<bool>& blocked, std::vector<int>& part);
+
+}  // namespace symcorr

@@ -1,0 +1,81 @@
+#pragma once
+/// \file prepared_shape.h
+/// \brief Per-shape preprocessing, done once and reused for every pair a shape takes part in.
+/// \ingroup pipeline
+///
+/// `prepare_shape` runs: skeleton (extracted or given) → feature nodes →
+/// symmetry detection → structure diagnosis → per-feature measures
+/// (centricity, trunk distance, path lengths and radii without weak
+/// connecters) → least-squares MDS per sub-skeleton → heat-method distances of
+/// the feature points → intersection-configuration table → orientation frames
+/// (surface normals and distance gradients at the feature points).
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "symcorr/core/mesh.h"
+#include "symcorr/core/progress.h"
+#include "symcorr/core/timer.h"
+#include "symcorr/diagnosis/structure_diagnosis.h"
+#include "symcorr/embedding/skeleton_embedding.h"
+#include "symcorr/features/feature_nodes.h"
+#include "symcorr/skeleton/extract_skeleton.h"
+#include "symcorr/symmetry/symmetry_detector.h"
+#include "symcorr/voting/intersection_configuration.h"
+
+namespace symcorr {
+
+/// Options of `prepare_shape`.
+struct PrepareOptions {
+  SkeletonOptions skeleton;            ///< used when no skeleton is given
+  bool use_symmetry = true;            ///< run symmetry detection (off: no pairs, no axes)
+  SymmetryOptions symmetry;            ///< symmetry thresholds
+  bool use_diagnosis = true;           ///< run the structure diagnosis (off: no core paths, only joint edges are weak)
+  DiagnosisOptions diagnosis;          ///< diagnosis switches
+  SkeletonEmbeddingOptions embedding;  ///< MDS options (the thesis uses 20 SMACOF iterations; default 100)
+  ICOptions ic;                        ///< fuzzy-geodesic table options
+  ProgressCallback progress;           ///< optional progress callback
+};
+
+/// Everything the matcher needs about one shape. Feature-indexed arrays have #F entries.
+struct PreparedShape {
+  std::string name;                          ///< label (file path or object name)
+  TriangleMesh mesh;                         ///< the input mesh (file vertex order)
+  Skeleton skeleton;                         ///< skeleton with vertex map
+  std::vector<FeatureNode> features;         ///< feature nodes (junctions, ends, promoted nodes)
+  std::vector<int> feature_of_node;          ///< #N feature id of a skeleton node, -1 if not a feature
+  SymmetryInfo symmetry;                     ///< symmetry detection result
+  StructureInfo structure;                   ///< diagnosis result
+  SkeletonEmbedding embedding;               ///< MDS positions per sub-skeleton
+  std::vector<double> centricity;            ///< #F normalized centricity (within the sub-skeleton)
+  std::vector<double> trunk;                 ///< #F normalized trunk distance (NaN without a dominating core)
+  std::vector<int> closest_junction;         ///< #F closest junction feature (-1 if none)
+  std::vector<int> partner;                  ///< #F symmetric partner feature (-1 if none)
+  std::vector<int> symmetry_core;            ///< #F feature id of the node's symmetry core (-1 if none)
+  std::vector<int> group;                    ///< #F group-similarity id (-1 if none)
+  std::vector<int> core_feature;             ///< #F feature id of the nearest core node (-1 if none)
+  Eigen::MatrixXd path_length;               ///< #F×#F skeleton distance without weak connecters / part length (inf across parts)
+  Eigen::MatrixXd path_radius;               ///< #F×#F mean radius along that path / mean radius of the part
+  std::vector<int> part;                     ///< #F sub-skeleton of each feature
+  std::shared_ptr<IntersectionConfiguration> ic;  ///< fuzzy-geodesic table over the features' surface vertices
+  std::vector<double> handedness;            ///< #F³ n_a·(∇d_b × ∇d_c) at feature a (unit vectors), see orientation test
+  bool oriented = true;                      ///< false when the surface orientation could not be made consistent
+  bool orientation_flipped = false;          ///< the mesh was inward-facing; handedness was negated
+  std::vector<std::string> messages;         ///< notes (repairs, orientation, ...)
+  StageTimings timings;                      ///< per-stage times (ms)
+
+  int n_features() const { return static_cast<int>(features.size()); }
+  double hand(int a, int b, int c) const {
+    const int m = n_features();
+    return handedness[(static_cast<size_t>(a) * m + b) * m + c];
+  }
+};
+
+/// \brief Prepare `mesh` for matching. When `given_skeleton` is not null it is
+/// used (after `remap_skeleton_to_mesh` if its vertex map does not fit the mesh).
+/// \throw InvalidInputError for unusable meshes or skeletons; never crashes.
+PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& options = {},
+                            const Skeleton* given_skeleton = nullptr, const std::string& name = "");
+
+}  // namespace symcorr

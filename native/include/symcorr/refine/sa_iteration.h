@@ -1,0 +1,55 @@
+#pragma once
+/// \file sa_iteration.h
+/// \brief Supplant/attempt ("SA") iteration producing the final correspondence (thesis 3.4.3).
+/// \ingroup refine
+///
+/// Tree paths (voting candidates) are ranked by their total correspondence
+/// score Σ V(p, q). The initial correspondence adds paths greedily in that
+/// order under the 1-1 rule (a path's pairs that conflict with the current
+/// correspondence are skipped). Then, until `max_iterations`: *supplant* the
+/// path that contributes least (sum of normalized votes of the pairs it
+/// brought), *attempt* the next untried path in rank order in its place; keep
+/// the change when the global score rises, else mark the path failed.
+///
+/// Global score (our choice, the thesis only says "estimated by ICD"):
+/// G(C) = Σ_{(p,q)∈C} V̂(p,q) / (1 + ICD(C) / ICD_ref), with V̂ the votes
+/// divided by their maximum and ICD_ref the median ICD of the voters: more
+/// well-supported pairs raise it, geometric inconsistency lowers it.
+/// Electors mode skips the iteration: greedy 1-1 selection by votes.
+
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "symcorr/voting/intersection_configuration.h"
+#include "symcorr/voting/weighted_voting.h"
+
+namespace symcorr {
+
+/// Options of the SA iteration.
+struct SAOptions {
+  int max_iterations = 200;     ///< supplant/attempt rounds; default 200
+  double min_vote_share = 0.05; ///< final pairs need at least this share of their row's votes; default 0.05
+};
+
+/// The final correspondence.
+struct SAResult {
+  std::vector<std::pair<int, int>> matches;  ///< (source feature, target feature), sorted by source
+  std::vector<double> score;                 ///< per match: vote share V(p,q) / Σ_q' V(p,q')
+  double global_score = 0.0;                 ///< G of the result
+  double icd = 0.0;                          ///< normalized ICD of the result
+  int iterations = 0;                        ///< supplant/attempt rounds done
+  int accepted = 0;                          ///< attempts that improved G
+};
+
+/// \brief SA iteration over the voted candidates (thesis mode).
+SAResult sa_iteration(const std::vector<Candidate>& candidates, const VotingResult& votes,
+                      const IntersectionConfiguration& source_ic, const IntersectionConfiguration& target_ic,
+                      const SAOptions& options = {});
+
+/// \brief Greedy 1-1 selection of the highest votes (electors mode).
+SAResult greedy_selection(const VotingResult& votes, const IntersectionConfiguration& source_ic,
+                          const IntersectionConfiguration& target_ic, const SAOptions& options = {});
+
+}  // namespace symcorr

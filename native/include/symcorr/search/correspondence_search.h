@@ -1,0 +1,97 @@
+#pragma once
+/// \file correspondence_search.h
+/// \brief Combinatorial correspondence search with pruning (thesis 3.4.1).
+/// \ingroup search
+///
+/// A depth-first search over a tree whose level k assigns the k-th source
+/// feature node (in the predefined order) to a target feature node or to
+/// nothing (partial matching). Each root-to-leaf path is a candidate
+/// correspondence. A branch is cut as soon as the new pair fails one of the
+/// pruning tests (see `PruneTest`), or when it can no longer reach the best
+/// match count found so far minus `null_slack` (branch and bound).
+///
+/// Ordering: thesis mode orders by sub-skeleton clusters (largest first),
+/// junctions before other nodes inside a cluster, central nodes first;
+/// electors mode orders all junctions first (Au et al. 2010).
+
+#include <array>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "symcorr/pipeline/prepared_shape.h"
+
+namespace symcorr {
+
+/// Which method the search follows.
+enum class MatchMode {
+  Thesis,   ///< symmetry-aware partial correspondence (all tests, structure-aware ordering)
+  Electors  ///< baseline of Au et al. 2010: junctions first, no symmetry/structure tests
+};
+
+/// The pruning tests, in the order they are applied.
+enum class PruneTest : int {
+  Kind = 0,          ///< junction ↔ junction, end ↔ end (option `match_kinds`)
+  Centricity,        ///< eq. 3.1
+  TrunkDistance,     ///< eq. 3.2
+  PathLength,        ///< eq. 3.3
+  PathRadius,        ///< eq. 3.4
+  Topology,          ///< closest junctions must be matched to each other
+  Symmetry,          ///< symmetry pair and symmetry core tests
+  Spatial,           ///< rotation distortion of the MDS configuration
+  Orientation,       ///< handedness of matched triples on the surfaces (beyond the thesis)
+  Bound,             ///< branch and bound on the number of matches
+  Count
+};
+constexpr int kPruneTestCount = static_cast<int>(PruneTest::Count);
+/// Name of a test for reports ("centricity", ...).
+const char* prune_test_name(PruneTest t);
+
+/// Search options. Relative tolerances compare two values a, b as |a − b| / mean(a, b).
+struct SearchOptions {
+  MatchMode mode = MatchMode::Thesis;        ///< method; default thesis
+  bool partial = true;                       ///< allow matching a feature to nothing; default on
+  bool match_kinds = true;                   ///< only junction↔junction and end↔end; default on
+  double centricity_tolerance = 0.25;        ///< ε_C of eq. 3.1; default 0.25
+  double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
+  double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
+  double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
+  double rotation_distortion_tolerance = 1.0;///< ε_RD; default 1.0
+  double orientation_confidence = 0.25;      ///< |n·(g×g)| a triple needs to count in the orientation test; default 0.25
+  std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true}};
+                                             ///< per-test switch (index = PruneTest)
+  long long max_tree_nodes = 300000;         ///< node budget; the search stops and reports when hit
+  int max_candidates = 4000;                 ///< keep at most this many leaves (lowest ICD first)
+  int null_slack = 1;                        ///< branch and bound slack (matches below the best so far)
+  int min_matches = 2;                       ///< leaves with fewer matches are dropped
+};
+
+/// A candidate correspondence (a root-to-leaf path).
+struct Candidate {
+  std::vector<std::pair<int, int>> matches;  ///< (source feature, target feature)
+  double icd = 0.0;                          ///< normalized intersection-configuration distance
+};
+
+/// What the search did.
+struct SearchStats {
+  long long visited = 0;                           ///< tree nodes expanded
+  std::array<long long, kPruneTestCount> pruned{}; ///< branches cut by each test
+  long long leaves = 0;                            ///< complete paths reached
+  bool budget_hit = false;                         ///< stopped by `max_tree_nodes`
+  int best_matches = 0;                            ///< largest match count of a leaf
+};
+
+/// Result of `correspondence_search`.
+struct SearchResult {
+  std::vector<Candidate> candidates;  ///< sorted by increasing ICD
+  std::vector<int> order;             ///< source features in search order
+  SearchStats stats;
+};
+
+/// \brief Run the combinatorial search between prepared shapes `P` (source) and `Q` (target).
+SearchResult correspondence_search(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& options = {});
+
+/// Search order of the source features for `mode` (see the file comment).
+std::vector<int> search_order(const PreparedShape& P, MatchMode mode);
+
+}  // namespace symcorr

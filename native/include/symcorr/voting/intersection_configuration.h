@@ -1,0 +1,191 @@
+#pragma once
+/// \file intersection_configuration.h
+/// \brief Fuzzy-geodesic intersection configurations (Sun, Chen, Funkhouser,
+/// "Fuzzy geodesics and consistent sparse correspondences", SGP 2010) and the
+/// intersection-configuration distance (ICD) used to score candidate
+/// correspondences (thesis §3.4.2, Definitions 3.1–3.4).
+/// \ingroup voting
+///
+/// **Definitions.** For surface points p, q and a width σ > 0 the fuzzy
+/// geodesic is G_{p,q}(x) = exp(−(d(x,p) + d(x,q) − d(p,q)) / σ); it is 1 on
+/// the shortest paths from p to q and decays with the "excess length" of the
+/// detour through x. The intersection of two fuzzy geodesics is their
+/// pointwise product I^{u,v}_{p,q} = G_{p,q}·G_{u,v}. For m points s_0..s_{m−1}
+/// the intersection configuration is IC(i,j,k,l) = ‖I^{s_k,s_l}_{s_i,s_j}‖_p =
+/// (∫ (G_{ij} G_{kl})^p dA)^{1/p}, and for a correspondence h the ICD is
+/// Σ |IC_S(i,j,k,l) − IC_{h(S)}(h(i),h(j),h(k),h(l))|.
+///
+/// **Choices made here (and why).**
+/// - *Scale invariance.* Distances are divided by sqrt(A) and areas by A
+///   (A = total surface area), σ = `sigma_ratio`·sqrt(A). A shape scaled by any
+///   factor (and rigidly moved) gives the same table up to rounding.
+/// - *d(p,q)* is taken as min over vertices x of d(x,p) + d(x,q) computed from
+///   the caller's distance columns (vertices with zero area excluded). This is
+///   the discrete counterpart of the continuous identity (attained on the
+///   geodesic), needs no vertex ids of the points, is symmetric in (p,q) even
+///   though heat-method columns are not exactly symmetric, and makes the excess
+///   ≥ 0 everywhere, so 0 ≤ G ≤ 1 with max G = 1.
+/// - *Degenerate pairs (i == j).* The formula is used as is: d(p,p) = 0 and
+///   G_{p,p}(x) = exp(−2 d(x,p)/σ), a fuzzy ball of radius ~σ/2 around p. So
+///   IC(i,i,k,l) measures how close s_i lies to the geodesic s_k–s_l (e.g. a
+///   junction between two limb tips), IC(i,i,k,k) is the overlap of two balls
+///   (≈ 0 unless the points are within a few σ), IC(i,j,i,j) is the
+///   "mass" of the rope s_i–s_j itself. These entries are stored; whether the
+///   ICD sums include them is `ICOptions::include_degenerate` (default true:
+///   they carry the point-on-geodesic cue and measured discrimination is
+///   better with them, see the report in the implementation file).
+/// - *Infinite distances* (points in another component, unreferenced
+///   vertices): G_{p,q}(x) = 0 wherever d(x,p) or d(x,q) is +∞, and G_{p,q} ≡ 0
+///   when p and q are not connected (d(p,q) = +∞). No NaN is produced.
+/// - *Norm exponent* `p`: default 2 (see `ICOptions::p`).
+/// - *Quadrature.* Integrals are Σ_x w_x f(x) over vertices with lumped
+///   barycentric areas w_x (one third of the incident face areas), or, on
+///   large meshes, over a deterministic area-weighted subsample (see
+///   `ICOptions::max_samples`). All entries are then one Gram matrix
+///   K = Hᵀ·diag(w)·H with H(x, pair) = G_pair(x)^p, computed with a dense
+///   symmetric rank update (BLAS-3 speed), and IC = K^{1/p}. A sparse
+///   per-pair "band" representation was considered and rejected: with σ large
+///   enough to be stable (≥ 0.03·sqrt(A)) the bands of limb-to-limb ropes cover
+///   whole limbs (10–40 % of the vertices per pair), so sparse products would
+///   be slower than the dense rank update on a few thousand samples.
+///
+/// **Storage.** Unordered point pairs {i,j} (i ≤ j, diagonal included) are
+/// numbered pair(i,j) = j(j+1)/2 + i (P = m(m+1)/2 pairs); the table stores
+/// each unordered pair of pairs {a,b} once, packed lower-triangular:
+/// entry(a,b) = max(a,b)(max(a,b)+1)/2 + min(a,b), P(P+1)/2 doubles
+/// (22 155 for m = 20, 108 345 for m = 30). This realizes all three
+/// symmetries (i,j)↔(j,i), (k,l)↔(l,k), (ij)↔(kl).
+
+#include <Eigen/Core>
+#include <utility>
+#include <vector>
+
+#include "symcorr/core/mesh.h"
+
+namespace symcorr {
+
+/// Options of `IntersectionConfiguration`.
+struct ICOptions {
+  /// σ = sigma_ratio·sqrt(total area); must be > 0. Default 0.05: on TOSCA pose pairs (exact
+  /// vertex ground truth) it gave the best separation between the true landmark correspondence
+  /// and single-swap errors among {0.01, 0.02, 0.03, 0.05, 0.08, 0.12}; smaller σ makes the
+  /// ropes thinner than the heat-method error and the pose change noise, larger σ blurs
+  /// neighbouring ropes together (measurements in the implementation file).
+  double sigma_ratio = 0.1;
+  /// Norm exponent p ≥ 1 (finite). Default 2: p = 2 weights an entry by the peak of the product
+  /// (whether/where ropes cross) more than p = 1, which mostly measures overlap area and is
+  /// dominated by long shared stretches of ropes. It also measured slightly better (see the
+  /// implementation file). IC = (Σ w (G_a G_b)^p)^{1/p}.
+  double p = 2.0;
+  /// Upper bound on the number of quadrature samples. When the mesh has more vertices with
+  /// positive area, vertices are grouped into about `max_samples` surface patches of equal area
+  /// (deterministic Dijkstra region growing on the edge graph, intrinsic: independent of the
+  /// embedding's position, rotation and scale), each represented by its vertex nearest to the
+  /// patch's area-weighted centroid with the patch area as weight. 0 = always use every vertex
+  /// (the dense reference). Default 6000: entries agree with the dense reference to
+  /// ~0.5 % of the largest entry (see the tests), and preparation stays < 0.15 s for m ≤ 30.
+  int max_samples = 6000;
+  /// Whether the ICD sums include quadruples with i == j or k == l (see the file comment).
+  /// Both tables of an ICD call must agree on this.
+  bool include_degenerate = true;
+};
+
+/// \brief Intersection configuration of m surface points on one shape.
+///
+/// Built once per shape (preparation is O(#V·m) for validation and d(p,q) plus
+/// O(S·P²) for the Gram matrix, S = samples, P = m(m+1)/2); then immutable, all
+/// members `const` and thread-safe.
+class IntersectionConfiguration {
+ public:
+  /// \brief Build the table.
+  /// @param mesh       triangle mesh (vertex areas, edge graph for the subsample).
+  /// @param distances  #V×m geodesic distances in mesh units; column i is the distance field of
+  ///                   point s_i (e.g. `HeatMethodSolver::distances(point_vertices)`). Entries
+  ///                   must be ≥ 0 or +∞ (unreachable). Column blocks (`D.leftCols(k)`,
+  ///                   `D.middleCols(..)`) are read without a copy.
+  /// @param opts       options.
+  /// \throw InvalidInputError when the mesh has no faces, a face index is out of range, a vertex
+  ///        coordinate is not finite, the total area is not positive, `distances` has not #V rows
+  ///        or has no column, an entry is NaN, negative or −∞, or an option is out of range.
+  IntersectionConfiguration(const TriangleMesh& mesh, const Eigen::Ref<const Eigen::MatrixXd>& distances,
+                            const ICOptions& opts = {});
+
+  /// Number of points m.
+  int size() const { return m_; }
+  /// \brief IC(i,j,k,l) = ‖G_{s_i,s_j}·G_{s_k,s_l}‖_p (area-normalized, dimensionless).
+  /// \throw InvalidInputError when an index is out of [0, m).
+  double operator()(int i, int j, int k, int l) const;
+  /// Same without the range check (indices must be valid).
+  double at_unchecked(int i, int j, int k, int l) const {
+    return table_[entry_index(pair_index(i, j), pair_index(k, l))];
+  }
+
+  /// Normalized geodesic distance d(s_i, s_j)/sqrt(A) as used in the fuzzy geodesics
+  /// (min over vertices of the two columns' sum); +∞ when not connected.
+  /// \throw InvalidInputError when an index is out of range.
+  double point_distance(int i, int j) const;
+  /// σ in mesh units (sigma_ratio·sqrt(A)).
+  double sigma() const { return sigma_; }
+  /// Total surface area A (mesh units²).
+  double area() const { return area_; }
+  /// Number of quadrature samples used (vertices with positive area when not subsampled).
+  int n_samples() const { return n_samples_; }
+  /// The options in use.
+  const ICOptions& options() const { return opts_; }
+  /// Packed table (see the file comment), P(P+1)/2 entries.
+  const std::vector<double>& table() const { return table_; }
+
+  /// Index of the unordered pair {i,j}: max(i,j)(max(i,j)+1)/2 + min(i,j).
+  static int pair_index(int i, int j) {
+    const int lo = i < j ? i : j, hi = i < j ? j : i;
+    return hi * (hi + 1) / 2 + lo;
+  }
+  /// Index of the unordered pair of pairs {a,b} in `table()`.
+  static long long entry_index(int a, int b) {
+    const long long lo = a < b ? a : b, hi = a < b ? b : a;
+    return hi * (hi + 1) / 2 + lo;
+  }
+
+ private:
+  ICOptions opts_;
+  int m_ = 0;
+  int n_samples_ = 0;
+  double area_ = 0.0, sigma_ = 0.0;
+  std::vector<double> pair_dist_;  // P normalized d(s_i,s_j), packed by pair_index
+  std::vector<double> table_;      // P(P+1)/2 entries
+};
+
+/// \brief Intersection-configuration distance of a partial correspondence.
+///
+/// `matches` holds (source point index, target point index) pairs. The sum runs over all
+/// **ordered** quadruples (a,b,c,d) of positions in `matches` — literally Definition 3.4 —
+/// of |IC_S(s_a,s_b,s_c,s_d) − IC_T(t_a,t_b,t_c,t_d)|, skipping a == b or c == d when
+/// `include_degenerate` is false. It is evaluated over unordered classes with their
+/// multiplicity (1, 2, 4 or 8), so the cost is ~n⁴/8 table look-ups (n = |matches|; 22k for
+/// n = 20), with no heap allocation for n ≤ 64. Repeated indices in `matches` are allowed
+/// (positions are what is summed over). Empty `matches` → 0.
+///
+/// Use the raw sum (this function, `icd_increment`) inside a search over correspondences of
+/// growing size: it never decreases when a match is added, so it is a valid bound for pruning.
+/// Use `icd_normalized` to compare or threshold correspondences of different sizes (e.g. the
+/// consistency score 1/ICD of the weighted voting).
+/// \throw InvalidInputError when an index is out of range or the two tables were built with
+///        different `sigma_ratio`, `p` or `include_degenerate`.
+double intersection_configuration_distance(const IntersectionConfiguration& source,
+                                           const IntersectionConfiguration& target,
+                                           const std::vector<std::pair<int, int>>& matches);
+
+/// \brief Mean per term: `intersection_configuration_distance` divided by the number of
+/// ordered quadruples summed (n⁴, or n²(n−1)² without degenerate terms); 0 when there is none.
+/// \throw InvalidInputError as `intersection_configuration_distance`.
+double icd_normalized(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
+                      const std::vector<std::pair<int, int>>& matches);
+
+/// \brief ICD(matches_so_far ∪ {new_match}) − ICD(matches_so_far): the terms that involve the
+/// new match (≥ 0), in ~n³/2 look-ups instead of ~n⁴/8. For a depth-first search.
+/// \throw InvalidInputError as `intersection_configuration_distance`.
+double icd_increment(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
+                     const std::vector<std::pair<int, int>>& matches_so_far,
+                     std::pair<int, int> new_match);
+
+}  // namespace symcorr

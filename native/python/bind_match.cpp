@@ -1,0 +1,99 @@
+// Per-shape preparation and matching.
+#include "bindings.h"
+#include "symcorr/io/match_json.h"
+#include "symcorr/pipeline/match.h"
+
+namespace symcorr::python {
+namespace {
+
+MatchOptions options_from(const std::string& mode, bool partial, bool orientation, bool symmetry, bool diagnosis,
+                          long long max_tree_nodes, const std::vector<std::string>& disable) {
+  MatchMode m;
+  if (mode == "thesis") m = MatchMode::Thesis;
+  else if (mode == "electors") m = MatchMode::Electors;
+  else throw InvalidInputError("mode must be 'thesis' or 'electors'");
+  MatchOptions o = MatchOptions::for_mode(m);
+  o.search.partial = partial;
+  if (!orientation) o.search.enabled[static_cast<int>(PruneTest::Orientation)] = false;
+  if (!symmetry) o.prepare.use_symmetry = false;
+  if (!diagnosis) o.prepare.use_diagnosis = false;
+  if (max_tree_nodes <= 0) throw InvalidInputError("max_tree_nodes must be > 0");
+  o.search.max_tree_nodes = max_tree_nodes;
+  for (const auto& name : disable) {
+    bool found = false;
+    for (int t = 0; t < kPruneTestCount; ++t)
+      if (name == prune_test_name(static_cast<PruneTest>(t))) {
+        o.search.enabled[t] = false;
+        found = true;
+      }
+    if (!found) throw InvalidInputError("unknown pruning test '" + name + "'");
+  }
+  return o;
+}
+
+}  // namespace
+
+void bind_match(py::module_& m) {
+  py::class_<PreparedShape, std::shared_ptr<PreparedShape>>(m, "PreparedShape",
+                                                            "Per-shape preprocessing reusable across many matches.")
+      .def_readonly("name", &PreparedShape::name)
+      .def_readonly("skeleton", &PreparedShape::skeleton)
+      .def_property_readonly("n_features", &PreparedShape::n_features)
+      .def_property_readonly("feature_nodes",
+                             [](const PreparedShape& s) {
+                               std::vector<int> v;
+                               for (const auto& f : s.features) v.push_back(f.node);
+                               return v;
+                             })
+      .def_property_readonly("surface_vertices",
+                             [](const PreparedShape& s) {
+                               std::vector<int> v;
+                               for (const auto& f : s.features) v.push_back(f.surface_vertex);
+                               return v;
+                             })
+      .def_property_readonly("symmetry_pairs",
+                             [](const PreparedShape& s) {
+                               std::vector<std::pair<int, int>> v;
+                               for (int f = 0; f < s.n_features(); ++f)
+                                 if (s.partner[f] > f) v.push_back({f, s.partner[f]});
+                               return v;
+                             })
+      .def_property_readonly("weak_connecters", [](const PreparedShape& s) { return s.structure.weak_connecters; })
+      .def_property_readonly("messages", [](const PreparedShape& s) { return s.messages; })
+      .def_property_readonly("timings_ms", [](const PreparedShape& s) {
+        py::dict d;
+        for (const auto& e : s.timings.entries) d[py::str(e.first)] = e.second;
+        return d;
+      });
+
+  m.def(
+      "_prepare",
+      [](const py::object& V, const py::object& F, const std::string& mode, const Skeleton* skeleton,
+         bool symmetry, bool diagnosis, const std::string& name) {
+        const TriangleMesh mesh = mesh_from_arrays(V, F);
+        MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
+        py::gil_scoped_release release;
+        return std::make_shared<PreparedShape>(prepare_shape(mesh, o.prepare, skeleton, name));
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("mode") = "thesis", py::arg("skeleton") = nullptr,
+      py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "");
+
+  m.def(
+      "_match_prepared",
+      [](const PreparedShape& P, const PreparedShape& Q, const std::string& mode, bool partial, bool orientation,
+         long long max_tree_nodes, const std::vector<std::string>& disable) {
+        const MatchOptions o = options_from(mode, partial, orientation, true, true, max_tree_nodes, disable);
+        std::string text;
+        {
+          py::gil_scoped_release release;
+          const MatchResult r = match_prepared(P, Q, o);
+          text = match_to_json(P, Q, r, P.name, Q.name, mode, -1);
+        }
+        return text;
+      },
+      py::arg("source"), py::arg("target"), py::arg("mode") = "thesis", py::arg("partial") = true,
+      py::arg("orientation") = true, py::arg("max_tree_nodes") = 300000,
+      py::arg("disable") = std::vector<std::string>{});
+}
+
+}  // namespace symcorr::python

@@ -1,0 +1,92 @@
+#include "symcorr/io/match_json.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "symcorr/core/exceptions.h"
+
+namespace symcorr {
+
+using nlohmann::json;
+
+namespace {
+
+json shape_json(const PreparedShape& S, const std::string& mesh) {
+  json j;
+  j["mesh"] = mesh;
+  j["vertex_count"] = S.mesh.n_vertices();
+  json feats = json::array();
+  for (int f = 0; f < S.n_features(); ++f) {
+    const FeatureNode& fn = S.features[f];
+    const auto p = S.skeleton.positions.row(fn.node);
+    feats.push_back({{"id", f},
+                     {"kind", node_kind_name(fn.kind)},
+                     {"position", {p[0], p[1], p[2]}},
+                     {"surface_vertex", fn.surface_vertex},
+                     {"skeleton_node", fn.node}});
+  }
+  j["feature_nodes"] = feats;
+  json pairs = json::array();
+  for (int f = 0; f < S.n_features(); ++f)
+    if (S.partner[f] > f) pairs.push_back({f, S.partner[f]});
+  j["symmetry_pairs"] = pairs;
+  json core = json::array();
+  for (int c : S.structure.core_nodes)
+    if (S.feature_of_node[c] >= 0) core.push_back(S.feature_of_node[c]);
+  j["core_nodes"] = core;
+  json weak = json::array();
+  for (const auto& w : S.structure.weak_connecters) weak.push_back({w[0], w[1]});
+  j["weak_connecters"] = weak;
+  json groups = json::array();
+  for (const auto& g : S.symmetry.groups) {
+    json ids = json::array();
+    for (int v : g)
+      if (S.feature_of_node[v] >= 0) ids.push_back(S.feature_of_node[v]);
+    groups.push_back(ids);
+  }
+  j["symmetry_groups"] = groups;
+  json axes = json::array();
+  for (const auto& a : S.symmetry.axes) axes.push_back(a);
+  j["core_paths"] = axes;  // skeleton node sequences
+  j["oriented"] = S.oriented;
+  j["messages"] = S.messages;
+  json t = json::object();
+  for (const auto& e : S.timings.entries) t[e.first] = e.second;
+  j["timings_ms"] = t;
+  return j;
+}
+
+}  // namespace
+
+std::string match_to_json(const PreparedShape& P, const PreparedShape& Q, const MatchResult& r,
+                          const std::string& sm, const std::string& tm, const std::string& mode, int indent) {
+  json j;
+  j["format"] = "symcorr.match/1";
+  j["mode"] = mode;
+  j["source"] = shape_json(P, sm);
+  j["target"] = shape_json(Q, tm);
+  json matches = json::array();
+  for (const auto& m : r.matches) matches.push_back({{"source", m.source}, {"target", m.target}, {"score", m.score}});
+  j["matches"] = matches;
+  if (!r.reason.empty()) j["reason"] = r.reason;
+  json pruned = json::object();
+  for (int t = 0; t < kPruneTestCount; ++t) pruned[prune_test_name(static_cast<PruneTest>(t))] = r.search.pruned[t];
+  j["stats"] = {{"tree_nodes_visited", r.search.visited}, {"pruned", pruned},     {"leaves", r.search.leaves},
+                {"budget_hit", r.search.budget_hit},      {"candidates", r.candidates}, {"electors", r.electors},
+                {"sa_iterations", r.sa.iterations},       {"sa_accepted", r.sa.accepted}, {"icd", r.sa.icd}};
+  j["messages"] = r.messages;
+  json t = json::object();
+  for (const auto& e : r.timings.entries) t[e.first] = e.second;
+  j["timings_ms"] = t;
+  return j.dump(indent);
+}
+
+void write_match_json(const std::string& path, const std::string& text) {
+  std::ofstream os(path);
+  if (!os) throw IOError("cannot write '" + path + "'");
+  os << text << '\n';
+  if (!os) throw IOError("write to '" + path + "' failed");
+}
+
+}  // namespace symcorr

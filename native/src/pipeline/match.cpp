@@ -1,0 +1,77 @@
+#include "symcorr/pipeline/match.h"
+
+#include <algorithm>
+
+namespace symcorr {
+
+MatchOptions MatchOptions::for_mode(MatchMode mode) {
+  MatchOptions o;
+  o.mode = mode;
+  o.search.mode = mode;
+  if (mode == MatchMode::Electors) {
+    o.prepare.use_symmetry = false;
+    o.prepare.use_diagnosis = false;
+    o.voting.weighted = false;
+    o.search.enabled[static_cast<int>(PruneTest::TrunkDistance)] = false;
+    o.search.enabled[static_cast<int>(PruneTest::Symmetry)] = false;
+    o.search.enabled[static_cast<int>(PruneTest::Orientation)] = false;
+  }
+  return o;
+}
+
+MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const MatchOptions& o) {
+  MatchResult r;
+  if (!P.oriented || !Q.oriented) r.messages.push_back("orientation test skipped: a surface is not consistently oriented");
+  SearchOptions so = o.search;
+  so.mode = o.mode;
+  {
+    ScopedStageTimer t(r.timings, "search");
+    report_progress(o.progress, "search", 0.0);
+    SearchResult sr = correspondence_search(P, Q, so);
+    r.search = sr.stats;
+    r.candidates = static_cast<int>(sr.candidates.size());
+    t.stop();
+    if (sr.stats.budget_hit)
+      r.messages.push_back("search stopped at its node budget (" + std::to_string(so.max_tree_nodes) + " nodes)");
+    ScopedStageTimer tv(r.timings, "voting");
+    const VotingResult v = weighted_voting(sr.candidates, P.n_features(), Q.n_features(), o.voting);
+    r.electors = static_cast<int>(v.electors.size());
+    tv.stop();
+    ScopedStageTimer ts(r.timings, "sa_iteration");
+    if (v.electors.empty()) {
+      r.reason = sr.candidates.empty() ? "no candidate correspondence survived the pruning tests"
+                                       : "no candidate long enough to vote";
+      return r;
+    }
+    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, o.sa)
+                                       : greedy_selection(v, *P.ic, *Q.ic, o.sa);
+  }
+  for (size_t i = 0; i < r.sa.matches.size(); ++i)
+    r.matches.push_back({r.sa.matches[i].first, r.sa.matches[i].second, r.sa.score[i]});
+  if (r.matches.empty()) r.reason = "the final selection kept no pair";
+  report_progress(o.progress, "search", 1.0);
+  return r;
+}
+
+MatchResult match_meshes(const TriangleMesh& source, const TriangleMesh& target, const MatchOptions& o,
+                         PreparedShape* ps, PreparedShape* pt, const Skeleton* ss, const Skeleton* ts) {
+  StageTimings prep;
+  PreparedShape P, Q;
+  {
+    ScopedStageTimer t(prep, "prepare_source");
+    P = prepare_shape(source, o.prepare, ss, "source");
+  }
+  {
+    ScopedStageTimer t(prep, "prepare_target");
+    Q = prepare_shape(target, o.prepare, ts, "target");
+  }
+  MatchResult r = match_prepared(P, Q, o);
+  StageTimings all = prep;
+  all.merge(r.timings);
+  r.timings = all;
+  if (ps) *ps = std::move(P);
+  if (pt) *pt = std::move(Q);
+  return r;
+}
+
+}  // namespace symcorr

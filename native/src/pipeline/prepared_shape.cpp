@@ -1,0 +1,281 @@
+#include "symcorr/pipeline/prepared_shape.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include "symcorr/core/exceptions.h"
+#include "symcorr/geodesics/heat_method.h"
+#include "symcorr/geodesics/skeleton_geodesics.h"
+
+namespace symcorr {
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// Orientation check: fraction of manifold edges whose two faces traverse them the same way,
+// and the signed volume about the centroid.
+void check_orientation(const TriangleMesh& m, double& inconsistent_fraction, double& signed_volume) {
+  std::map<std::pair<int, int>, int> dir;  // (min,max) -> +1 per a<b traversal, -1 per b<a... counted
+  std::map<std::pair<int, int>, int> uses;
+  for (int f = 0; f < m.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      const int a = m.F(f, k), b = m.F(f, (k + 1) % 3);
+      if (a == b) continue;
+      const auto key = std::make_pair(std::min(a, b), std::max(a, b));
+      dir[key] += a < b ? 1 : -1;
+      ++uses[key];
+    }
+  int manifold = 0, bad = 0;
+  for (const auto& [key, u] : uses) {
+    if (u != 2) continue;
+    ++manifold;
+    if (dir[key] != 0) ++bad;
+  }
+  inconsistent_fraction = manifold ? double(bad) / manifold : 0.0;
+  Eigen::RowVector3d c = m.V.colwise().mean();
+  signed_volume = 0.0;
+  for (int f = 0; f < m.n_faces(); ++f) {
+    const Eigen::Vector3d a = (m.V.row(m.F(f, 0)) - c).transpose(), b = (m.V.row(m.F(f, 1)) - c).transpose(),
+                          d = (m.V.row(m.F(f, 2)) - c).transpose();
+    signed_volume += a.dot(b.cross(d)) / 6.0;
+  }
+}
+
+}  // namespace
+
+PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt, const Skeleton* given,
+                            const std::string& name) {
+  PreparedShape S;
+  S.name = name;
+  S.mesh = mesh;
+  {
+    ScopedStageTimer t(S.timings, "skeleton");
+    if (given) {
+      validate_mesh(mesh);
+      S.skeleton = *given;
+      normalize_skeleton(S.skeleton);
+      if (static_cast<int>(S.skeleton.vertex_node.size()) != mesh.n_vertices()) {
+        remap_skeleton_to_mesh(S.skeleton, mesh);
+        S.messages.push_back("given skeleton re-mapped to the mesh vertices");
+      } else if (S.skeleton.radius.size() != S.skeleton.n_nodes() || S.skeleton.radius.isZero()) {
+        update_node_radii(S.skeleton, mesh);
+      }
+      validate_skeleton(S.skeleton, mesh.n_vertices());
+    } else {
+      SkeletonOptions so = opt.skeleton;
+      if (!so.progress) so.progress = opt.progress;
+      SkeletonResult r = extract_skeleton(mesh, so);
+      S.skeleton = std::move(r.skeleton);
+      S.messages.insert(S.messages.end(), r.messages.begin(), r.messages.end());
+      S.timings.merge(r.timings, "skeleton.");
+    }
+  }
+  const Skeleton& sk = S.skeleton;
+  const int N = sk.n_nodes();
+  report_progress(opt.progress, "prepare", 0.3);
+
+  // Feature nodes, symmetry, structure.
+  ScopedStageTimer t_sym(S.timings, "symmetry");
+  std::vector<bool> is_feature(N, false);
+  for (int i = 0; i < N; ++i) is_feature[i] = sk.kind[i] != NodeKind::Regular;
+  if (opt.use_symmetry) {
+    S.symmetry = detect_symmetry(sk, is_feature, opt.symmetry);
+  } else {
+    S.symmetry.links = skeleton_links(sk, is_feature);
+    S.symmetry.node_score = Eigen::VectorXd::Zero(N);
+    S.symmetry.partner.assign(N, -1);
+    S.symmetry.symmetry_core.assign(N, -1);
+    S.symmetry.group_of.assign(N, -1);
+  }
+  t_sym.stop();
+  ScopedStageTimer t_diag(S.timings, "diagnosis");
+  if (opt.use_diagnosis) {
+    S.structure = diagnose_structure(sk, S.symmetry, is_feature, opt.diagnosis);
+  } else {
+    SymmetryInfo none;
+    none.partner.assign(N, -1);
+    none.symmetry_core.assign(N, -1);
+    none.group_of.assign(N, -1);
+    DiagnosisOptions off;
+    off.components_scoping = off.unity_adjusting = off.genus_reduction = false;
+    S.structure = diagnose_structure(sk, none, is_feature, off);
+  }
+  S.feature_of_node.assign(N, -1);
+  for (int i = 0; i < N; ++i)
+    if (is_feature[i]) {
+      S.feature_of_node[i] = static_cast<int>(S.features.size());
+      S.features.push_back({i, sk.kind[i], feature_surface_vertex(sk, mesh, i)});
+    }
+  t_diag.stop();
+  const int F = S.n_features();
+  if (F == 0) throw InvalidInputError("the skeleton has no feature node (no junction and no end)");
+
+  // Per-feature measures.
+  ScopedStageTimer t_meas(S.timings, "measures");
+  const std::vector<bool>& weak = S.structure.weak_edge;
+  const Eigen::MatrixXd G = skeleton_all_pairs_distances(sk, weak);
+  std::vector<double> part_len(S.structure.n_parts, 0.0), part_rad(S.structure.n_parts, 0.0);
+  std::vector<int> part_cnt(S.structure.n_parts, 0);
+  for (int e = 0; e < sk.n_edges(); ++e)
+    if (!weak[e]) part_len[S.structure.part[sk.edges[e][0]]] += skeleton_edge_length(sk, e);
+  for (int i = 0; i < N; ++i) {
+    part_rad[S.structure.part[i]] += sk.radius[i];
+    ++part_cnt[S.structure.part[i]];
+  }
+  for (int p = 0; p < S.structure.n_parts; ++p) {
+    part_rad[p] = part_cnt[p] ? part_rad[p] / part_cnt[p] : 1.0;
+    if (part_len[p] <= 0) part_len[p] = 1.0;
+    if (part_rad[p] <= 0) part_rad[p] = 1.0;
+  }
+  // Centricity: mean distance to the nodes of the same part, normalized by the part's maximum.
+  std::vector<double> cent(N, 0.0), part_max(S.structure.n_parts, 0.0);
+  for (int i = 0; i < N; ++i) {
+    double s = 0;
+    int c = 0;
+    for (int j = 0; j < N; ++j)
+      if (std::isfinite(G(i, j))) {
+        s += G(i, j);
+        ++c;
+      }
+    cent[i] = c ? s / c : 0.0;
+    part_max[S.structure.part[i]] = std::max(part_max[S.structure.part[i]], cent[i]);
+  }
+  // Trunk distance normalized by the maximum within the same dominating core path.
+  std::vector<double> td_max(S.structure.core_paths.size(), 0.0);
+  for (int i = 0; i < N; ++i)
+    if (S.structure.core_of[i] >= 0 && std::isfinite(S.structure.trunk_distance[i]))
+      td_max[S.structure.core_of[i]] = std::max(td_max[S.structure.core_of[i]], S.structure.trunk_distance[i]);
+  S.centricity.resize(F);
+  S.trunk.resize(F);
+  S.part.resize(F);
+  S.partner.assign(F, -1);
+  S.symmetry_core.assign(F, -1);
+  S.group.assign(F, -1);
+  S.core_feature.assign(F, -1);
+  S.closest_junction.assign(F, -1);
+  for (int f = 0; f < F; ++f) {
+    const int v = S.features[f].node;
+    const int p = S.structure.part[v];
+    S.part[f] = p;
+    S.centricity[f] = part_max[p] > 0 ? cent[v] / part_max[p] : 0.0;
+    const int core = S.structure.core_of[v];
+    S.trunk[f] = (core >= 0 && td_max[core] > 0 && std::isfinite(S.structure.trunk_distance[v]))
+                     ? S.structure.trunk_distance[v] / td_max[core]
+                     : kNaN;
+    const int pn = S.symmetry.partner_of(v);
+    if (pn >= 0) S.partner[f] = S.feature_of_node[pn];
+    if (S.symmetry.symmetry_core[v] >= 0) S.symmetry_core[f] = S.feature_of_node[S.symmetry.symmetry_core[v]];
+    S.group[f] = S.symmetry.group_of[v];
+    double best_core = std::numeric_limits<double>::infinity(), best_j = best_core;
+    for (int c : S.structure.core_nodes)
+      if (G(v, c) < best_core && S.feature_of_node[c] >= 0) {
+        best_core = G(v, c);
+        S.core_feature[f] = S.feature_of_node[c];
+      }
+    for (int g = 0; g < F; ++g) {
+      const int w = S.features[g].node;
+      if (g == f || sk.kind[w] != NodeKind::Junction) continue;
+      if (G(v, w) < best_j) {
+        best_j = G(v, w);
+        S.closest_junction[f] = g;
+      }
+    }
+  }
+  // Path lengths and mean path radii between features (without weak connecters).
+  S.path_length = Eigen::MatrixXd::Constant(F, F, std::numeric_limits<double>::infinity());
+  S.path_radius = Eigen::MatrixXd::Constant(F, F, kNaN);
+  for (int f = 0; f < F; ++f) {
+    const int v = S.features[f].node;
+    const SkeletonPathTree tree = skeleton_shortest_path_tree(sk, {v}, weak);
+    for (int g = 0; g < F; ++g) {
+      const int w = S.features[g].node;
+      if (!std::isfinite(tree.distance[w])) continue;
+      const int p = S.structure.part[v];
+      S.path_length(f, g) = tree.distance[w] / part_len[p];
+      double rs = 0;
+      int rc = 0;
+      for (int x = w; x >= 0; x = tree.parent[x]) {
+        rs += sk.radius[x];
+        ++rc;
+      }
+      S.path_radius(f, g) = rc ? rs / rc / part_rad[p] : kNaN;
+    }
+  }
+  t_meas.stop();
+  report_progress(opt.progress, "prepare", 0.5);
+
+  // Least-squares MDS per sub-skeleton.
+  {
+    ScopedStageTimer t(S.timings, "mds");
+    S.embedding = embed_skeleton(sk, weak, opt.embedding);
+  }
+  report_progress(opt.progress, "prepare", 0.7);
+
+  // Surface distances of the feature points, IC table, orientation frames.
+  ScopedStageTimer t_geo(S.timings, "surface_geodesics");
+  const HeatMethodSolver heat(mesh);
+  std::vector<int> sources(F);
+  for (int f = 0; f < F; ++f) sources[f] = S.features[f].surface_vertex;
+  const Eigen::MatrixXd D = heat.distances(sources);
+  t_geo.stop();
+  {
+    ScopedStageTimer t(S.timings, "ic_table");
+    S.ic = std::make_shared<IntersectionConfiguration>(mesh, D, opt.ic);
+  }
+  report_progress(opt.progress, "prepare", 0.9);
+  {
+    ScopedStageTimer t(S.timings, "orientation");
+    double inconsistent = 0, volume = 0;
+    check_orientation(mesh, inconsistent, volume);
+    S.oriented = inconsistent <= 0.01;
+    S.orientation_flipped = volume < 0;
+    if (!S.oriented)
+      S.messages.push_back("surface orientation is inconsistent (" + std::to_string(int(100 * inconsistent)) +
+                           "% of edges): orientation test disabled for this shape");
+    if (S.orientation_flipped) S.messages.push_back("mesh faces point inwards: orientation flipped");
+    const Eigen::MatrixX3d normals = heat.face_normals();
+    const Eigen::VectorXd areas = face_areas(mesh);
+    std::vector<std::vector<int>> faces_of(F);
+    std::vector<int> feat_at_vertex(mesh.n_vertices(), -1);
+    for (int f = 0; f < F; ++f) feat_at_vertex[sources[f]] = f;
+    for (int fi = 0; fi < mesh.n_faces(); ++fi)
+      for (int k = 0; k < 3; ++k) {
+        const int v = mesh.F(fi, k);
+        if (feat_at_vertex[v] >= 0)
+          for (int f = 0; f < F; ++f)
+            if (sources[f] == v) faces_of[f].push_back(fi);
+      }
+    std::vector<Eigen::Vector3d> n_at(F, Eigen::Vector3d::Zero());
+    for (int f = 0; f < F; ++f) {
+      for (int fi : faces_of[f]) n_at[f] += areas[fi] * normals.row(fi).transpose();
+      if (n_at[f].norm() > 0) n_at[f].normalize();
+      if (S.orientation_flipped) n_at[f] = -n_at[f];
+    }
+    // grad[a][b]: unit gradient of d_b at feature a.
+    std::vector<Eigen::Vector3d> grad(static_cast<size_t>(F) * F, Eigen::Vector3d::Zero());
+    for (int b = 0; b < F; ++b) {
+      const Eigen::MatrixX3d gb = heat.face_gradients(D.col(b));
+      for (int a = 0; a < F; ++a) {
+        Eigen::Vector3d g = Eigen::Vector3d::Zero();
+        for (int fi : faces_of[a]) g += areas[fi] * gb.row(fi).transpose();
+        if (g.allFinite() && g.norm() > 0) g.normalize();
+        else g.setZero();
+        grad[static_cast<size_t>(a) * F + b] = g;
+      }
+    }
+    S.handedness.assign(static_cast<size_t>(F) * F * F, 0.0);
+    for (int a = 0; a < F; ++a)
+      for (int b = 0; b < F; ++b)
+        for (int c = 0; c < F; ++c) {
+          if (a == b || a == c || b == c) continue;
+          const double h = n_at[a].dot(grad[static_cast<size_t>(a) * F + b].cross(grad[static_cast<size_t>(a) * F + c]));
+          S.handedness[(static_cast<size_t>(a) * F + b) * F + c] = std::isfinite(h) ? h : 0.0;
+        }
+  }
+  report_progress(opt.progress, "prepare", 1.0);
+  return S;
+}
+
+}  // namespace symcorr

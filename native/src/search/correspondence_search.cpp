@@ -1,0 +1,148 @@
+#include "symcorr/search/correspondence_search.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <queue>
+
+#include "pruning_tests.h"
+
+namespace symcorr {
+
+const char* prune_test_name(PruneTest t) {
+  static const char* names[] = {"kind",     "centricity", "trunk_distance", "path_length", "path_radius",
+                                "topology", "symmetry",   "spatial",        "orientation", "bound"};
+  const int i = static_cast<int>(t);
+  return i >= 0 && i < kPruneTestCount ? names[i] : "?";
+}
+
+std::vector<int> search_order(const PreparedShape& P, MatchMode mode) {
+  const int F = P.n_features();
+  std::vector<int> order(F);
+  std::iota(order.begin(), order.end(), 0);
+  std::vector<int> part_size(std::max(1, P.structure.n_parts), 0);
+  for (int f = 0; f < F; ++f) ++part_size[P.part[f]];
+  auto junction = [&](int f) { return P.features[f].kind == NodeKind::End ? 1 : 0; };
+  if (mode == MatchMode::Electors) {
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      if (junction(a) != junction(b)) return junction(a) < junction(b);
+      return P.centricity[a] < P.centricity[b];
+    });
+  } else {
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) {
+      const int pa = P.part[a], pb = P.part[b];
+      if (pa != pb) return part_size[pa] != part_size[pb] ? part_size[pa] > part_size[pb] : pa < pb;
+      if (junction(a) != junction(b)) return junction(a) < junction(b);
+      return P.centricity[a] < P.centricity[b];
+    });
+  }
+  return order;
+}
+
+namespace {
+
+struct Searcher {
+  detail::SearchContext ctx;
+  SearchResult res;
+  std::vector<int> order;
+  int best = 0;
+  // Max-heap on ICD keeps the best `max_candidates` leaves.
+  std::priority_queue<std::pair<double, int>> heap;
+  std::vector<Candidate> store;
+
+  Searcher(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) : ctx{P, Q, o, {}, {}, {}, {}, {}} {
+    ctx.match_of_p.assign(P.n_features(), -1);
+    ctx.match_of_q.assign(Q.n_features(), -1);
+    ctx.emb_p = detail::normalized_embedding(P);
+    ctx.emb_q = detail::normalized_embedding(Q);
+  }
+
+  bool enabled(PruneTest t) const { return ctx.opt.enabled[static_cast<int>(t)]; }
+
+  bool passes(int p, int q) {
+    using T = PruneTest;
+    const bool thesis = ctx.opt.mode == MatchMode::Thesis;
+    auto fail = [&](T t) {
+      ++res.stats.pruned[static_cast<int>(t)];
+      return false;
+    };
+    if (ctx.opt.match_kinds && enabled(T::Kind) && !detail::test_kind(ctx, p, q)) return fail(T::Kind);
+    if (enabled(T::Centricity) && !detail::test_centricity(ctx, p, q)) return fail(T::Centricity);
+    if (thesis && enabled(T::TrunkDistance) && !detail::test_trunk_distance(ctx, p, q)) return fail(T::TrunkDistance);
+    if (enabled(T::PathLength) && !detail::test_path_length(ctx, p, q)) return fail(T::PathLength);
+    if (enabled(T::PathRadius) && !detail::test_path_radius(ctx, p, q)) return fail(T::PathRadius);
+    if (enabled(T::Topology) && !detail::test_topology(ctx, p, q)) return fail(T::Topology);
+    if (thesis && enabled(T::Symmetry) && !detail::test_symmetry(ctx, p, q)) return fail(T::Symmetry);
+    if (enabled(T::Spatial) && !detail::test_spatial(ctx, p, q)) return fail(T::Spatial);
+    if (thesis && enabled(T::Orientation) && !detail::test_orientation(ctx, p, q)) return fail(T::Orientation);
+    return true;
+  }
+
+  void leaf() {
+    ++res.stats.leaves;
+    const int k = static_cast<int>(ctx.matched.size());
+    if (k < ctx.opt.min_matches) return;
+    best = std::max(best, k);
+    Candidate c{ctx.matched, icd_normalized(*ctx.P.ic, *ctx.Q.ic, ctx.matched)};
+    if (static_cast<int>(store.size()) < ctx.opt.max_candidates) {
+      heap.push({c.icd, static_cast<int>(store.size())});
+      store.push_back(std::move(c));
+    } else if (!heap.empty() && c.icd < heap.top().first) {
+      const int slot = heap.top().second;
+      heap.pop();
+      store[slot] = std::move(c);
+      heap.push({store[slot].icd, slot});
+    }
+  }
+
+  void dfs(int level) {
+    if (res.stats.visited >= ctx.opt.max_tree_nodes) {
+      res.stats.budget_hit = true;
+      return;
+    }
+    ++res.stats.visited;
+    const int m = static_cast<int>(order.size());
+    if (level == m) {
+      leaf();
+      return;
+    }
+    const int p = order[level];
+    const int remaining = m - level;
+    const int k = static_cast<int>(ctx.matched.size());
+    for (int q = 0; q < ctx.Q.n_features(); ++q) {
+      if (ctx.match_of_q[q] >= 0) continue;
+      if (!passes(p, q)) continue;
+      ctx.match_of_p[p] = q;
+      ctx.match_of_q[q] = p;
+      ctx.matched.push_back({p, q});
+      dfs(level + 1);
+      ctx.matched.pop_back();
+      ctx.match_of_p[p] = -1;
+      ctx.match_of_q[q] = -1;
+      if (res.stats.budget_hit) return;
+    }
+    // Match p to nothing.
+    if (!ctx.opt.partial) return;
+    if (enabled(PruneTest::Bound) && k + remaining - 1 < best - ctx.opt.null_slack) {
+      ++res.stats.pruned[static_cast<int>(PruneTest::Bound)];
+      return;
+    }
+    dfs(level + 1);
+  }
+};
+
+}  // namespace
+
+SearchResult correspondence_search(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) {
+  Searcher s(P, Q, o);
+  s.order = search_order(P, o.mode);
+  s.res.order = s.order;
+  if (P.n_features() > 0 && Q.n_features() > 0) s.dfs(0);
+  s.res.stats.best_matches = s.best;
+  s.res.candidates = std::move(s.store);
+  std::stable_sort(s.res.candidates.begin(), s.res.candidates.end(),
+                   [](const Candidate& a, const Candidate& b) { return a.icd < b.icd; });
+  return s.res;
+}
+
+}  // namespace symcorr

@@ -1,0 +1,162 @@
+#include "pruning_tests.h"
+
+#include <Eigen/Dense>
+#include <cmath>
+
+namespace symcorr::detail {
+
+double relative_difference(double a, double b) {
+  const double m = 0.5 * (std::abs(a) + std::abs(b));
+  return m > 0 ? std::abs(a - b) / m : 0.0;
+}
+
+bool test_kind(const SearchContext& c, int p, int q) {
+  return c.P.features[p].kind == c.Q.features[q].kind ||
+         (c.P.features[p].kind != NodeKind::End && c.Q.features[q].kind != NodeKind::End);
+}
+
+bool test_centricity(const SearchContext& c, int p, int q) {
+  return relative_difference(c.P.centricity[p], c.Q.centricity[q]) <= c.opt.centricity_tolerance;
+}
+
+bool test_trunk_distance(const SearchContext& c, int p, int q) {
+  const double a = c.P.trunk[p], b = c.Q.trunk[q];
+  if (!std::isfinite(a) || !std::isfinite(b)) return true;  // no dominating core on one side
+  // Core nodes themselves have trunk distance 0 on both sides.
+  if (a == 0.0 && b == 0.0) return true;
+  return relative_difference(a, b) <= c.opt.trunk_tolerance;
+}
+
+bool test_path_length(const SearchContext& c, int p, int q) {
+  for (const auto& [pj, qj] : c.matched) {
+    const double a = c.P.path_length(p, pj), b = c.Q.path_length(q, qj);
+    if (std::isfinite(a) != std::isfinite(b)) continue;  // across a weak connecter on one side only
+    if (!std::isfinite(a)) continue;
+    if (relative_difference(a, b) > c.opt.path_length_tolerance) return false;
+  }
+  return true;
+}
+
+bool test_path_radius(const SearchContext& c, int p, int q) {
+  for (const auto& [pj, qj] : c.matched) {
+    const double a = c.P.path_radius(p, pj), b = c.Q.path_radius(q, qj);
+    if (!std::isfinite(a) || !std::isfinite(b)) continue;
+    if (relative_difference(a, b) > c.opt.path_radius_tolerance) return false;
+  }
+  return true;
+}
+
+bool test_topology(const SearchContext& c, int p, int q) {
+  const int pi = c.P.closest_junction[p], qj = c.Q.closest_junction[q];
+  if (pi < 0 || qj < 0) return true;
+  const int mp = c.match_of_p[pi], mq = c.match_of_q[qj];
+  // Both closest junctions are matched (to something) but not to each other.
+  if (mp >= 0 && mq >= 0 && mp != qj) return false;
+  return true;
+}
+
+bool test_symmetry(const SearchContext& c, int p, int q) {
+  // Pair test: the symmetric partners, when both matched, must be matched to each other.
+  const int ps = c.P.partner[p], qs = c.Q.partner[q];
+  if (ps >= 0 && qs >= 0) {
+    const int m1 = c.match_of_p[ps], m2 = c.match_of_q[qs];
+    if (m1 >= 0 && m2 >= 0 && m1 != qs) return false;
+  }
+  // Core test: the symmetry cores, when both matched, must be matched to each other.
+  const int pc = c.P.symmetry_core[p], qc = c.Q.symmetry_core[q];
+  if (pc >= 0 && qc >= 0) {
+    const int m1 = c.match_of_p[pc], m2 = c.match_of_q[qc];
+    if (m1 >= 0 && m2 >= 0 && m1 != qc) return false;
+  }
+  return true;
+}
+
+RowMatrixX3d normalized_embedding(const PreparedShape& S) {
+  RowMatrixX3d X = S.embedding.positions;
+  const int parts = S.embedding.n_parts;
+  std::vector<double> ss(parts, 0.0);
+  std::vector<int> cnt(parts, 0);
+  for (int i = 0; i < X.rows(); ++i) {
+    ss[S.embedding.part[i]] += X.row(i).squaredNorm();
+    ++cnt[S.embedding.part[i]];
+  }
+  for (int i = 0; i < X.rows(); ++i) {
+    const int p = S.embedding.part[i];
+    const double rms = cnt[p] ? std::sqrt(ss[p] / cnt[p]) : 1.0;
+    if (rms > 0) X.row(i) /= rms;
+  }
+  return X;
+}
+
+namespace {
+
+// Rotation distortion ||A − R||_F of the linear map A taking the columns of X to those of Y.
+double rotation_distortion(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, bool& ok) {
+  const Eigen::FullPivLU<Eigen::Matrix3d> lu(X);
+  const double scale = X.colwise().norm().maxCoeff();
+  if (!lu.isInvertible() || std::abs(X.determinant()) < 1e-3 * scale * scale * scale) {
+    ok = false;
+    return 0.0;
+  }
+  const Eigen::Matrix3d A = Y * lu.inverse();
+  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
+  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();  // polar decomposition: rotation part
+  if (R.determinant() < 0) R = -R;  // global flip folded away, as in the thesis
+  ok = true;
+  return (A - R).norm();
+}
+
+}  // namespace
+
+bool test_spatial(const SearchContext& c, int p, int q) {
+  const int np = c.P.features[p].node, nq = c.Q.features[q].node;
+  const int part_p = c.P.embedding.part[np], part_q = c.Q.embedding.part[nq];
+  std::vector<std::pair<int, int>> refs;  // feature pairs giving the three vectors
+  if (c.opt.mode == MatchMode::Thesis) {
+    const int ps = c.P.partner[p], qs = c.Q.partner[q];
+    if (ps >= 0 && qs >= 0) refs.push_back({ps, qs});
+    const int pc = c.P.core_feature[p], qc = c.Q.core_feature[q];
+    if (pc >= 0 && qc >= 0 && pc != p && qc != q) refs.push_back({pc, qc});
+  }
+  for (auto it = c.matched.rbegin(); it != c.matched.rend() && refs.size() < 3; ++it) refs.push_back(*it);
+  // Keep references in the same MDS part on both sides.
+  Eigen::Matrix3d X, Y;
+  int cols = 0;
+  for (const auto& [a, b] : refs) {
+    if (cols == 3) break;
+    const int na = c.P.features[a].node, nb = c.Q.features[b].node;
+    if (c.P.embedding.part[na] != part_p || c.Q.embedding.part[nb] != part_q || a == p || b == q) continue;
+    X.col(cols) = (c.emb_p.row(na) - c.emb_p.row(np)).transpose();
+    Y.col(cols) = (c.emb_q.row(nb) - c.emb_q.row(nq)).transpose();
+    ++cols;
+  }
+  if (cols < 3) return true;  // not enough structure yet
+  bool ok1 = false, ok2 = false;
+  const double rd_pq = rotation_distortion(X, Y, ok1);
+  const double rd_qp = rotation_distortion(Y, X, ok2);
+  if (!ok1 || !ok2) return true;
+  return std::max(rd_pq, rd_qp) <= c.opt.rotation_distortion_tolerance;
+}
+
+bool test_orientation(const SearchContext& c, int p, int q) {
+  if (!c.P.oriented || !c.Q.oriented || c.matched.size() < 2) return true;
+  int agree = 0, disagree = 0;
+  const int k = static_cast<int>(c.matched.size());
+  const double conf = c.opt.orientation_confidence;
+  for (int i = std::max(0, k - 5); i < k; ++i)
+    for (int j = i + 1; j < k; ++j) {
+      const auto [pi, qi] = c.matched[i];
+      const auto [pj, qj] = c.matched[j];
+      // Triple evaluated at each of its three corners.
+      const double hp[3] = {c.P.hand(p, pi, pj), c.P.hand(pi, pj, p), c.P.hand(pj, p, pi)};
+      const double hq[3] = {c.Q.hand(q, qi, qj), c.Q.hand(qi, qj, q), c.Q.hand(qj, q, qi)};
+      for (int t = 0; t < 3; ++t) {
+        if (std::abs(hp[t]) < conf || std::abs(hq[t]) < conf) continue;
+        if ((hp[t] > 0) == (hq[t] > 0)) ++agree;
+        else ++disagree;
+      }
+    }
+  return disagree <= agree;
+}
+
+}  // namespace symcorr::detail

@@ -1,0 +1,34 @@
+#include "symcorr/voting/weighted_voting.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace symcorr {
+
+VotingResult weighted_voting(const std::vector<Candidate>& cands, int m, int n, const VotingOptions& o) {
+  VotingResult r;
+  r.votes = Eigen::MatrixXd::Zero(m, n);
+  size_t longest = 0;
+  for (const auto& c : cands) longest = std::max(longest, c.matches.size());
+  if (longest == 0) return r;
+  const double min_len = o.min_length_ratio * static_cast<double>(longest);
+  std::vector<double> icds;
+  for (size_t i = 0; i < cands.size(); ++i)
+    if (cands[i].matches.size() >= min_len) {
+      r.electors.push_back(static_cast<int>(i));
+      icds.push_back(cands[i].icd);
+    }
+  if (icds.empty()) return r;
+  std::vector<double> sorted = icds;
+  std::nth_element(sorted.begin(), sorted.begin() + sorted.size() / 2, sorted.end());
+  r.median_icd = sorted[sorted.size() / 2];
+  const double eps = std::max(o.icd_epsilon * r.median_icd, 1e-12);
+  for (size_t k = 0; k < r.electors.size(); ++k) {
+    const double w = o.weighted ? 1.0 / (icds[k] + eps) : 1.0;
+    r.weight.push_back(w);
+    for (const auto& [p, q] : cands[r.electors[k]].matches) r.votes(p, q) += w;
+  }
+  return r;
+}
+
+}  // namespace symcorr
