@@ -99,6 +99,7 @@ def draw_panel(ax, spec, symcorr):
     col = np.concatenate([base * shade[:, None], alpha[:, None]], axis=1)
     order = np.argsort(-depth[F].mean(axis=1))  # far to near (painter)
     ax.add_collection(PolyCollection(uv[F[order]], facecolors=col[order], edgecolors="none", zorder=1))
+    nme = []
     if spec.get("boundary") == "1":
         be, nme = edges_by_use(F, V)
         if len(be):
@@ -142,7 +143,7 @@ def draw_panel(ax, spec, symcorr):
     ax.set_axis_off()
     draw_axes_triad(ax, right, up, d, (c[0] - 0.85 * r, c[1] - 0.85 * r), 0.11 * r)
     ax.set_title(spec.get("title", "") + ("\n" + stats if stats else ""), fontsize=9)
-    return bool(joint)
+    return {"joint": bool(joint), "nonmanifold": len(nme) > 0}
 
 
 def cmd_panels(a):
@@ -155,14 +156,15 @@ def cmd_panels(a):
     fig, axes = plt.subplots(rows, cols, figsize=(a.size * cols, (a.size + 0.55) * rows + 0.4), dpi=110, squeeze=False)
     for ax in axes.flat[len(specs):]:
         ax.set_axis_off()
-    has_joint = [draw_panel(ax, spec, symcorr) for ax, spec in zip(axes.flat, specs)]
+    flags = [draw_panel(ax, spec, symcorr) for ax, spec in zip(axes.flat, specs)]
     handles = [Line2D([], [], marker="o", ls="", color=KIND_COLOUR["end"], label="end node"),
                Line2D([], [], marker="o", ls="", color=KIND_COLOUR["junction"], label="junction node"),
                Line2D([], [], color="k", label="skeleton edge")]
-    if any(has_joint):
+    if any(f["joint"] for f in flags):
         handles.append(Line2D([], [], color=JOINT_COLOUR, ls=(0, (3, 1.5)), lw=2.4, label="joint edge"))
     if any(s.get("boundary") == "1" for s in specs):
         handles.append(Line2D([], [], color=BOUNDARY_COLOUR, lw=1.6, label="boundary edge"))
+    if any(f["nonmanifold"] for f in flags):
         handles.append(Line2D([], [], color=NONMANIFOLD_COLOUR, marker="o", mfc="none", lw=2.5,
                               label="non-manifold edge (circled)"))
     if any("patch_from" in s for s in specs):
@@ -199,6 +201,8 @@ def cmd_pipeline(a):
     ax.set_ylim(0, 11.2)
     ax.set_axis_off()
     W, H = 2.6, 0.78
+    ok = {n: folder_state(n) is True for n in
+          ("features", "symmetry", "diagnosis", "embedding", "voting", "search", "refine", "pipeline")}
 
     # state: True = exists (committed foundation), "wip" = headers in the working tree, False = planned
     STYLE = {True: ("#dff0d8", "#2e7d32", "-"), "wip": ("#fff4d6", "#b26a00", (0, (6, 2))),
@@ -237,10 +241,10 @@ def cmd_pipeline(a):
     arrow((xl, ys[0] - 0.2), (xl, ys[1] + H / 2), "path")
     down(xl, ys[1], ys[2], "TriangleMesh + MeshReport", True)
     down(xl, ys[2], ys[3], "Skeleton", True)
-    down(xl, ys[3], ys[4], "FeatureNodes", False)
-    down(xl, ys[4], ys[5], "SymmetryInfo", False)
-    down(xl, ys[5], ys[6], "Structure", False)
-    arrow((xl, ys[6] - H / 2), (xl, 1.55), "Embedding", False)
+    down(xl, ys[3], ys[4], "FeatureNodes", ok["features"])
+    down(xl, ys[4], ys[5], "SymmetryInfo", ok["symmetry"])
+    down(xl, ys[5], ys[6], "Structure", ok["diagnosis"])
+    arrow((xl, ys[6] - H / 2), (xl, 1.55), "Embedding", ok["embedding"])
     ax.text(xl, 1.3, "prepared shape:  Skeleton, FeatureNodes, SymmetryInfo,\nStructure, Embedding, IC table",
             ha="center", va="top", fontsize=9, color="0.2")
 
@@ -251,10 +255,10 @@ def cmd_pipeline(a):
             fontsize=8.5, color="0.25")
     box(xm, ys[4], "IC tables", "voting/ (per shape)", folder_state("voting"))
     arrow((xl + W / 2, ys[1]), (xm - 0.5, ys[2] + H / 2), "TriangleMesh", True, at=(xm - 1.1, ys[1] - 0.05), rad=-0.2)
-    arrow((xm, ys[2] - 1.05), (xm, ys[4] + H / 2), "heat distances of\nfeature nodes", False, at=(xm + 0.12, ys[3] - 0.1))
-    arrow((xl + W / 2, ys[3]), (xm - W / 2, ys[4] + 0.15), "", False)
+    arrow((xm, ys[2] - 1.05), (xm, ys[4] + H / 2), "heat distances of\nfeature nodes", ok["voting"], at=(xm + 0.12, ys[3] - 0.1))
+    arrow((xl + W / 2, ys[3]), (xm - W / 2, ys[4] + 0.15), "", ok["features"])
     arrow((xl + W / 2, ys[2]), (xm - W / 2, ys[2]), "Skeleton", True, at=(xl + W / 2 + 0.3, ys[2] + 0.17), fs=8)
-    arrow((xm - 1.25, ys[2] - 1.05), (xl + W / 2, ys[6] + 0.12), "skeleton graph\ndistances", False,
+    arrow((xm - 1.25, ys[2] - 1.05), (xl + W / 2, ys[6] + 0.12), "skeleton graph\ndistances", ok["embedding"],
           at=(4.25, 4.0), fs=8)
 
     # right column: per pair
@@ -265,15 +269,15 @@ def cmd_pipeline(a):
     box(xr, ys[3], "weighted voting", "voting/", folder_state("voting"))
     box(xr, ys[4], "SA iteration", "refine/", folder_state("refine"))
     box(xr, ys[5], "chain + result", "pipeline/", folder_state("pipeline"))
-    arrow((xr, ys[1] - 0.2), (xr, ys[2] + H / 2), "", False)
-    down(xr, ys[2], ys[3], "candidate correspondences", False)
-    down(xr, ys[3], ys[4], "voted candidates (ICD weights)", False)
-    down(xr, ys[4], ys[5], "matches", False)
-    arrow((xr, ys[5] - H / 2), (xr, ys[6] + 0.2), "", False)
+    arrow((xr, ys[1] - 0.2), (xr, ys[2] + H / 2), "", ok["search"])
+    down(xr, ys[2], ys[3], "candidate correspondences", ok["search"])
+    down(xr, ys[3], ys[4], "voted candidates (ICD weights)", ok["voting"])
+    down(xr, ys[4], ys[5], "matches", ok["refine"])
+    arrow((xr, ys[5] - H / 2), (xr, ys[6] + 0.2), "", ok["pipeline"])
     ax.text(xr, ys[6], "result JSON  symcorr.match/1", ha="center", va="center", fontsize=10)
-    arrow((xm + W / 2, ys[4]), (xr - W / 2, ys[3] - 0.1), "IC table", False, at=(7.95, ys[4] + 0.62))
+    arrow((xm + W / 2, ys[4]), (xr - W / 2, ys[3] - 0.1), "IC table", ok["voting"], at=(7.95, ys[4] + 0.62))
 
-    ax.text(9.0, 1.5, "front ends: cli/ (symcorr), python/ (import symcorr),\naddon/ (Blender: import works; "
+    ax.text(9.0, 1.5, "front ends: cli/ (symcorr), python/ (import symcorr),\naddon/ (Blender: imports the module; "
             "operators in issue 4)\ncore/: TriangleMesh, exceptions, timings, progress,\nk-d tree, topology;  "
             "shapes/: procedural test shapes", ha="center", va="top", fontsize=9, color="0.2")
     handles = [FancyBboxPatch((0, 0), 1, 1, fc=fc, ec=ec, lw=1.6, ls=ls) for fc, ec, ls in STYLE.values()]

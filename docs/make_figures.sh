@@ -161,10 +161,10 @@ $FIG panels "$IMG/repair_levelset.png" --cols 3 --size 3.8 \
   --panel "mesh=$W/nonmanifold_open.obj;view=oblique;boundary=1;title=input: same + 2 holes of diameter 0.16" \
   --panel "mesh=$W/nonmanifold_open_proxy.obj;view=oblique;title=proxy: open parts become thin shells" \
   --panel "$(p nonmanifold_open nonmanifold_open oblique 'limitation: spurious ends and a loop')"
-$FIG panels "$IMG/multi_component.png" --cols 3 --size 3.8 \
-  --panel "$(p human_prop human_prop front 'humanoid + separate staff, front')" \
-  --panel "$(p human_held human_held front 'humanoid + staff through the hand, front')" \
-  --panel "$(p human_held human_held front 'staff through the hand (zoom)' 'zoom=3.5;center=0.70,0,1.10')"
+$FIG panels "$IMG/multi_component.png" --cols 3 --size 4.2 \
+  --panel "$(p human_prop human_prop front 'separate staff, front')" \
+  --panel "$(p human_held human_held front 'staff through the hand, front')" \
+  --panel "$(p human_held human_held front 'zoom on the right hand' 'zoom=9;center=0.70,0,1.105')"
 
 TABLE=$ROOT/docs/benchmarks.md
 if [ "${SYMCORR_RERUN_BENCH:-0}" = "1" ]; then

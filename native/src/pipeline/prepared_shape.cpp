@@ -1,6 +1,7 @@
 #include "symcorr/pipeline/prepared_shape.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -101,6 +102,14 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     DiagnosisOptions off;
     off.components_scoping = off.unity_adjusting = off.genus_reduction = false;
     S.structure = diagnose_structure(sk, none, is_feature, off);
+  }
+  if (std::none_of(is_feature.begin(), is_feature.end(), [](bool b) { return b; })) {
+    // A skeleton made of cycles only (a torus): promote its broadest node.
+    int broadest = 0;
+    for (int i = 1; i < N; ++i)
+      if (sk.radius[i] > sk.radius[broadest]) broadest = i;
+    is_feature[broadest] = true;
+    S.messages.push_back("the skeleton has no junction and no end: its broadest node is used as feature node");
   }
   S.feature_of_node.assign(N, -1);
   for (int i = 0; i < N; ++i)

@@ -88,9 +88,49 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
     if (L.to != L.from) at[L.to].push_back(static_cast<int>(l));
   }
 
+  // Extend a link that stops at a junction while the other one goes on: follow the
+  // straightest continuation (a glued-on part creates a junction on one side only).
+  auto extend = [&](SkeletonLink x, double other_length, int j) {
+    for (int step = 0; step < 2 && x.length < other_length * (1.0 - o.distance_tolerance) && x.to != j &&
+                       deg[x.to] >= 3 && x.nodes.size() >= 2;
+         ++step) {
+      const Eigen::RowVector3d dir =
+          (skel.positions.row(x.to) - skel.positions.row(x.nodes[x.nodes.size() - 2])).normalized();
+      int best = -1;
+      double best_cos = -2.0;
+      SkeletonLink best_link;
+      for (int l : at[x.to]) {
+        SkeletonLink c = oriented(info.links[l], x.to);
+        if (c.nodes.size() < 2 || c.nodes[1] == x.nodes[x.nodes.size() - 2]) continue;
+        if (std::find(c.nodes.begin(), c.nodes.end(), j) != c.nodes.end()) continue;
+        const int k = std::min<int>(2, static_cast<int>(c.nodes.size()) - 1);
+        const Eigen::RowVector3d d = (skel.positions.row(c.nodes[k]) - skel.positions.row(x.to)).normalized();
+        if (dir.dot(d) > best_cos) {
+          best_cos = dir.dot(d);
+          best = l;
+          best_link = c;
+        }
+      }
+      if (best < 0) break;
+      const double base = x.length;
+      for (size_t i = 1; i < best_link.nodes.size(); ++i) {
+        x.nodes.push_back(best_link.nodes[i]);
+        x.arc.push_back(base + best_link.arc[i]);
+      }
+      x.edges.insert(x.edges.end(), best_link.edges.begin(), best_link.edges.end());
+      x.to = best_link.to;
+      x.length = x.arc.back();
+    }
+    return x;
+  };
+
   // 1. Junction-span voting.
-  auto pair_score = [&](int j, int la, int lb) {
-    const SkeletonLink x = oriented(info.links[la], j), y = oriented(info.links[lb], j);
+  auto pair_score = [&](int j, int la, int lb, int* end_a = nullptr, int* end_b = nullptr) {
+    SkeletonLink x = oriented(info.links[la], j), y = oriented(info.links[lb], j);
+    x = extend(x, y.length, j);
+    y = extend(y, x.length, j);
+    if (end_a) *end_a = x.to;
+    if (end_b) *end_b = y.to;
     const double floor = skel.radius[j] > 0 ? skel.radius[j] : 1e-12;
     return std::min(coverage(skel, x, y, floor, o), coverage(skel, y, x, floor, o));
   };
@@ -100,8 +140,9 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
     const auto& L = at[j];
     for (size_t a = 0; a < L.size(); ++a)
       for (size_t b = a + 1; b < L.size(); ++b) {
-        const double sc = pair_score(j, L[a], L[b]);
-        if (sc >= o.pair_threshold) pairs_at[j].push_back({j, L[a], L[b], sc});
+        int ea = -1, eb = -1;
+        const double sc = pair_score(j, L[a], L[b], &ea, &eb);
+        if (sc >= o.pair_threshold) pairs_at[j].push_back({j, L[a], L[b], sc, ea, eb});
       }
     std::set<int> paired;
     for (const auto& p : pairs_at[j]) {
@@ -179,26 +220,34 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
   // 3./4. Symmetry pairs and groups at core nodes, with recursion below junction pairs.
   std::function<void(int, const std::vector<SymmetricLinkPair>&, int, int)> assign;
   assign = [&](int core, const std::vector<SymmetricLinkPair>& cand, int j, int depth) {
-    // Groups: links with >= 2 partners whose partners are partners of each other.
+    // Groups: connected sets of >= 3 links in the "is symmetric to" graph where
+    // every member has at least two partners (octopus legs), not a chain of pairs.
     std::map<int, std::set<int>> nb;
     for (const auto& p : cand) {
       nb[p.link_a].insert(p.link_b);
       nb[p.link_b].insert(p.link_a);
     }
-    std::set<int> in_group;
+    std::set<int> in_group, seen;
     for (const auto& [l, partners] : nb) {
-      if (in_group.count(l) || partners.size() < 2) continue;
-      std::vector<int> group = {l};
-      for (int q : partners) {
-        if (in_group.count(q)) continue;
-        bool all = true;
-        for (int g : group)
-          if (g != l && !nb[q].count(g)) all = false;
-        if (all) group.push_back(q);
+      if (seen.count(l)) continue;
+      std::vector<int> comp, stack = {l};
+      seen.insert(l);
+      while (!stack.empty()) {
+        const int x = stack.back();
+        stack.pop_back();
+        comp.push_back(x);
+        for (int y : nb[x])
+          if (!seen.count(y)) {
+            seen.insert(y);
+            stack.push_back(y);
+          }
       }
-      if (group.size() < 3) continue;
+      if (comp.size() < 3) continue;
+      const bool dense = std::all_of(comp.begin(), comp.end(), [&](int x) { return nb[x].size() >= 2; });
+      if (!dense) continue;
+      std::sort(comp.begin(), comp.end());
       std::vector<int> nodes;
-      for (int g : group) {
+      for (int g : comp) {
         in_group.insert(g);
         nodes.push_back(oriented(info.links[g], j).to);
       }
@@ -217,8 +266,8 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
       if (taken.count(p.link_a) || taken.count(p.link_b)) continue;
       taken.insert(p.link_a);
       taken.insert(p.link_b);
-      const SkeletonLink xa = oriented(info.links[p.link_a], j), xb = oriented(info.links[p.link_b], j);
-      const int fa = xa.to, fb = xb.to;
+      const int fa = p.end_a >= 0 ? p.end_a : oriented(info.links[p.link_a], j).to;
+      const int fb = p.end_b >= 0 ? p.end_b : oriented(info.links[p.link_b], j).to;
       if (fa == fb || info.partner[fa] >= 0 || info.partner[fb] >= 0) continue;
       info.pairs.push_back({std::min(fa, fb), std::max(fa, fb)});
       info.partner[fa] = fb;

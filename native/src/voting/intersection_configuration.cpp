@@ -4,12 +4,41 @@
 // Preparation:
 //  1. validate the mesh, the distance matrix and the options;
 //  2. lumped barycentric vertex areas, normalized by the total area A;
-//  3. U = p·D/σ on the vertices with positive area (σ = sigma_ratio·sqrt(A)),
-//     and per pair {i,j}: U_ij = min_x U_i(x) + U_j(x) (= p·d(s_i,s_j)/σ);
+//  3. U = p·D/σ (σ = sigma_ratio·sqrt(A)) and per pair {i,j}:
+//     U_ij = min over positive-area vertices x of U_i(x) + U_j(x) (= p·d(s_i,s_j)/σ);
 //  4. quadrature samples: all vertices with positive area, or the
-//     representatives of ~max_samples equal-area patches (region growing);
+//     representatives of ≤ max_samples equal-area patches (region growing);
 //  5. H(x, {i,j}) = sqrt(w_x)·exp(−(U_i(x) + U_j(x) − U_ij)) = sqrt(w_x)·G_ij(x)^p,
-//     K = HᵀH by blocks of samples (symmetric rank update), IC = K^{1/p}.
+//     K = HᵀH by blocks of 256 samples (symmetric rank update), IC = K^{1/p}.
+//
+// Parameter study behind the defaults (σ = 0.1·sqrt(A), p = 2, degenerate
+// terms included, max_samples = 6000). Data: 10 TOSCA pairs with landmark
+// ground truth, cat0–cat1, dog0–dog1, horse0–horse5, michael0–michael1,
+// wolf0–wolf1 (pose changes) and wolf0–dog0, cat0–horse0, dog0–horse0,
+// david0–michael0, michael0–victoria0 (different shapes), 21 or 36 landmarks,
+// heat-method distances. Score = how often the true partner j = i of a
+// landmark i gives the smallest icd_increment among all candidate targets:
+//  A: all other landmarks correctly matched as anchors;
+//  B: 4 random correct anchors, candidates = the non-anchor landmarks other
+//     than the mirror partner (400 trials per pair);
+//  C: as B with 3 anchors, on a subset of landmarks ≥ 0.25·sqrt(A) apart
+//     (10–12 per shape; closer to skeleton feature points).
+// Mean over the 10 pairs (p = 2, degenerate included):
+//   σ/sqrt(A)   0.02   0.03   0.05   0.08   0.10   0.12   0.15   0.20
+//   A           0.976  0.971  0.971  0.965  0.965  0.965  0.959  0.952
+//   B           0.751  0.798  0.840  0.855  0.862  0.867  0.871  0.875
+//   C           0.828  0.875  0.921  0.940  0.943  0.949  0.953  0.958
+// p (B, σ = 0.05 / 0.08 / 0.12): p = 1 0.806 / 0.832 / 0.839,
+//   p = 2 0.840 / 0.855 / 0.867, p = 4 0.828 / 0.858 / 0.874.
+// Degenerate terms excluded (σ = 0.1): B 0.852, C 0.937 (included: 0.862, 0.943).
+// Random full permutations have a median ICD 7× the true one at σ = 0.1
+// (3× at 0.01, 9× at 0.3). Pose pairs prefer σ ≈ 0.05–0.12, different shapes
+// larger σ; 0.1 is the compromise. Quadrature vs the dense table (σ = 0.1),
+// max_samples 1000 / 4000 / 6000 / 12000:
+//   cat0 (27.9k vertices): max |error| 1.7 / 0.53 / 0.52 / 0.36 % of the largest
+//     entry; ICD(sub, dense) 2.1 / 0.9 / 1.0 / 0.8 % of the cat0–cat1 ICD;
+//   michael0 (52.6k): 1.4 / 0.81 / 0.32 / 0.22 %; 2.6 / 1.5 / 1.0 / 0.6 % of the
+//     michael0–michael1 ICD.
 
 #include "symcorr/voting/intersection_configuration.h"
 
@@ -20,7 +49,6 @@
 #include <functional>
 #include <limits>
 #include <memory>
-#include <queue>
 #include <sstream>
 #include <string>
 
@@ -248,7 +276,9 @@ IntersectionConfiguration::IntersectionConfiguration(const TriangleMesh& mesh,
   const int nv = mesh.n_vertices();
   if (mesh.n_faces() == 0) fail("the mesh has no faces");
   if (mesh.F.size() > 0 && (mesh.F.minCoeff() < 0 || mesh.F.maxCoeff() >= nv)) fail("face index out of range");
-  if (!mesh.V.allFinite()) fail("non-finite vertex coordinate");
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (!mesh.V.row(mesh.F(f, k)).allFinite()) fail("non-finite coordinate at a vertex used by a face");
   if (distances.rows() != nv) {
     std::ostringstream os;
     os << "distance matrix has " << distances.rows() << " rows, the mesh has " << nv << " vertices";

@@ -81,6 +81,11 @@ struct SmacofResult {
 ///        a non-zero diagonal, invalid weights, `dimensions < 1`,
 ///        `max_iterations < 0`, a negative or NaN tolerance, or a `Given`
 ///        start of the wrong shape or with non-finite entries.
+/// \throw SolverError if the dense eigen solver of the classical start fails.
+///
+/// The classical start ignores `weights` (it scales the full Δ). Cost: the
+/// start is O(n³) with the dense solver (~25 ms at n = 300, ~100 ms at n = 500
+/// on the development machine), each transform O(n²·k) (~0.25 ms at n = 300).
 SmacofResult smacof(const Eigen::MatrixXd& dissimilarities, const SmacofOptions& opts = {},
                     const Eigen::MatrixXd* weights = nullptr);
 

@@ -10,7 +10,10 @@
 ///    nodes and nodes inside j's own ball are not tested. The Locality filter
 ///    keeps only the run of symmetric nodes that starts at j and continues
 ///    without an unmatched stretch longer than `locality_gap_ratio` × the
-///    longer link (a 1-D density-based cluster in the spirit of DBSCAN). The pair score is the covered fraction of the
+///    longer link (a 1-D density-based cluster in the spirit of DBSCAN).
+///    A link that stops at a junction while its counterpart goes on is
+///    extended along its straightest continuation (at most twice), so a part
+///    glued onto one side (a hand touching a thigh) does not hide the symmetry. The pair score is the covered fraction of the
 ///    longer link. A pair scoring at least `pair_threshold` votes its score
 ///    to every other link of j that is not itself in a symmetric pair: those
 ///    links are where the symmetry axis runs.
@@ -25,9 +28,9 @@
 ///    of the two links (their first feature nodes away from the axis) become
 ///    a symmetric pair of feature nodes ("symmetric pair moving"). When both
 ///    far ends are junctions, their outgoing links are paired recursively.
-/// 4. **Group similarity.** Three or more links of one junction that are
-///    pairwise symmetric (octopus legs) form a group: their far ends get a
-///    group id instead of a single partner.
+/// 4. **Group similarity.** Three or more links of one junction connected by
+///    symmetric link pairs, each with at least two partners (octopus legs),
+///    form a group: their far ends get a group id instead of a single partner.
 ///
 /// Choices where the thesis is vague are documented in docs/symmetry.md.
 
@@ -55,6 +58,8 @@ struct SymmetricLinkPair {
   int link_a = -1;     ///< index into SymmetryInfo::links
   int link_b = -1;     ///< index into SymmetryInfo::links
   double score = 0.0;  ///< covered fraction of the longer link, in [0, 1]
+  int end_a = -1;      ///< far end of link_a (after following its straightest continuation through junctions)
+  int end_b = -1;      ///< far end of link_b
 };
 
 /// Result of `detect_symmetry`. Node-indexed arrays have #N entries.

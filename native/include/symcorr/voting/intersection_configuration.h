@@ -33,7 +33,7 @@
 ///   "mass" of the rope s_i–s_j itself. These entries are stored; whether the
 ///   ICD sums include them is `ICOptions::include_degenerate` (default true:
 ///   they carry the point-on-geodesic cue and measured discrimination is
-///   better with them, see the report in the implementation file).
+///   slightly better with them).
 /// - *Infinite distances* (points in another component, unreferenced
 ///   vertices): G_{p,q}(x) = 0 wherever d(x,p) or d(x,q) is +∞, and G_{p,q} ≡ 0
 ///   when p and q are not connected (d(p,q) = +∞). No NaN is produced.
@@ -44,10 +44,12 @@
 ///   `ICOptions::max_samples`). All entries are then one Gram matrix
 ///   K = Hᵀ·diag(w)·H with H(x, pair) = G_pair(x)^p, computed with a dense
 ///   symmetric rank update (BLAS-3 speed), and IC = K^{1/p}. A sparse
-///   per-pair "band" representation was considered and rejected: with σ large
-///   enough to be stable (≥ 0.03·sqrt(A)) the bands of limb-to-limb ropes cover
-///   whole limbs (10–40 % of the vertices per pair), so sparse products would
-///   be slower than the dense rank update on a few thousand samples.
+///   per-pair "band" list (vertices where G > cutoff) was considered and
+///   rejected: the bands are not narrow. On TOSCA cat0 with its 21 landmarks,
+///   G > 1e-3 holds for 25 % / 35 % / 68 % of all (vertex, pair) values at
+///   σ = 0.03 / 0.05 / 0.1·sqrt(A), so sparse products would be slower than
+///   the dense rank update on a few thousand samples. Values of G^p below
+///   e^−700 are flushed to 0.
 ///
 /// **Storage.** Unordered point pairs {i,j} (i ≤ j, diagonal included) are
 /// numbered pair(i,j) = j(j+1)/2 + i (P = m(m+1)/2 pairs); the table stores
@@ -66,35 +68,47 @@ namespace symcorr {
 
 /// Options of `IntersectionConfiguration`.
 struct ICOptions {
-  /// σ = sigma_ratio·sqrt(total area); must be > 0. Default 0.05: on TOSCA pose pairs (exact
-  /// vertex ground truth) it gave the best separation between the true landmark correspondence
-  /// and single-swap errors among {0.01, 0.02, 0.03, 0.05, 0.08, 0.12}; smaller σ makes the
-  /// ropes thinner than the heat-method error and the pose change noise, larger σ blurs
-  /// neighbouring ropes together (measurements in the implementation file).
+  /// σ = sigma_ratio·sqrt(total area); must be > 0 and finite. Default 0.1, chosen on 10 TOSCA
+  /// pairs with landmark ground truth (5 pose pairs, 5 cross-class pairs) by how often the true
+  /// partner of a landmark gets the smallest ICD increment: given 4 random correct anchors the
+  /// rate rises 0.75 / 0.80 / 0.84 / 0.86 / 0.87 / 0.88 for σ = 0.02 / 0.03 / 0.05 / 0.1 / 0.15 /
+  /// 0.2 (well-separated landmarks, 3 anchors: 0.83 / 0.88 / 0.92 / 0.94 / 0.95 / 0.96), while
+  /// with all other landmarks as anchors it slowly falls (0.976 at 0.02, 0.965 at 0.1, 0.952 at
+  /// 0.2). Thin ropes (≤ 0.03) are at the scale of the heat-method error and of pose-induced
+  /// distance changes; very wide ones (≥ 0.2) blur neighbouring ropes into distance blobs.
+  /// 0.1 sits at the knee. Details in the implementation file.
   double sigma_ratio = 0.1;
-  /// Norm exponent p ≥ 1 (finite). Default 2: p = 2 weights an entry by the peak of the product
-  /// (whether/where ropes cross) more than p = 1, which mostly measures overlap area and is
-  /// dominated by long shared stretches of ropes. It also measured slightly better (see the
-  /// implementation file). IC = (Σ w (G_a G_b)^p)^{1/p}.
+  /// Norm exponent p ≥ 1 (finite). Default 2: larger p weights the peak of an intersection
+  /// (whether and how squarely two ropes cross) more than p = 1, which mostly measures overlap
+  /// area and is dominated by long shared stretches of ropes. Measured (same protocol as σ, 4
+  /// anchors, σ = 0.05 / 0.08 / 0.12): p = 1 0.81 / 0.83 / 0.84, p = 2 0.84 / 0.85 / 0.87,
+  /// p = 4 0.83 / 0.86 / 0.87: p = 2 is as good as any and the plain L² norm.
   double p = 2.0;
-  /// Upper bound on the number of quadrature samples. When the mesh has more vertices with
-  /// positive area, vertices are grouped into about `max_samples` surface patches of equal area
-  /// (deterministic Dijkstra region growing on the edge graph, intrinsic: independent of the
-  /// embedding's position, rotation and scale), each represented by its vertex nearest to the
-  /// patch's area-weighted centroid with the patch area as weight. 0 = always use every vertex
-  /// (the dense reference). Default 6000: entries agree with the dense reference to
-  /// ~0.5 % of the largest entry (see the tests), and preparation stays < 0.15 s for m ≤ 30.
+  /// Upper bound on the number of quadrature samples (≥ 0). When the mesh has more vertices with
+  /// positive area, vertices are grouped into equal-area surface patches (deterministic Dijkstra
+  /// region growing on the edge graph, at most `max_samples` of them plus tiny components, in
+  /// practice ~0.8·max_samples), each represented by its vertex nearest to the patch's
+  /// area-weighted centroid, weighted by the patch area. The grouping depends on connectivity,
+  /// edge lengths and areas only, rounded to fixed point, so a moved, rotated or scaled copy of
+  /// the mesh gets the same samples. 0 = always use every vertex (the dense reference).
+  /// Default 6000: table entries within ~0.2–0.5 % of the largest entry of the dense values and an
+  /// ICD against the dense table ~1 % of the ICD of a true pose change (tests, TOSCA), and
+  /// preparation ≤ ~0.1 s for m ≤ 30 on 50k vertices.
   int max_samples = 6000;
-  /// Whether the ICD sums include quadruples with i == j or k == l (see the file comment).
-  /// Both tables of an ICD call must agree on this.
+  /// Whether the ICD sums include quadruples with i == j or k == l (see the file comment); the
+  /// table holds them either way. Default true: measured +1 % top-1 rate (σ = 0.1, 4 anchors:
+  /// 0.862 vs 0.852). Both tables of an ICD call must agree on this.
   bool include_degenerate = true;
 };
 
 /// \brief Intersection configuration of m surface points on one shape.
 ///
-/// Built once per shape (preparation is O(#V·m) for validation and d(p,q) plus
-/// O(S·P²) for the Gram matrix, S = samples, P = m(m+1)/2); then immutable, all
-/// members `const` and thread-safe.
+/// Built once per shape: preparation is O(#V·m²) for validation and d(p,q), O(#V log #V)
+/// for the patches, O(S·P²) for the Gram matrix (S = samples, P = m(m+1)/2). Measured on a
+/// 52k-vertex TOSCA mesh, one core, default options: 15–35 / 35–70 / 90–175 ms for m = 10 / 20 /
+/// 30 (quiet vs loaded shared machine)
+/// (the distance columns themselves, from `HeatMethodSolver`, cost more). At most 64 points
+/// (memory ~m⁴/8 doubles). Then immutable: all members `const` and thread-safe.
 class IntersectionConfiguration {
  public:
   /// \brief Build the table.
@@ -106,7 +120,8 @@ class IntersectionConfiguration {
   /// @param opts       options.
   /// \throw InvalidInputError when the mesh has no faces, a face index is out of range, a vertex
   ///        coordinate is not finite, the total area is not positive, `distances` has not #V rows
-  ///        or has no column, an entry is NaN, negative or −∞, or an option is out of range.
+  ///        or has no column or more than 64, an entry is NaN, negative or −∞, or an option is
+  ///        out of range.
   IntersectionConfiguration(const TriangleMesh& mesh, const Eigen::Ref<const Eigen::MatrixXd>& distances,
                             const ICOptions& opts = {});
 
@@ -162,8 +177,10 @@ class IntersectionConfiguration {
 /// of |IC_S(s_a,s_b,s_c,s_d) − IC_T(t_a,t_b,t_c,t_d)|, skipping a == b or c == d when
 /// `include_degenerate` is false. It is evaluated over unordered classes with their
 /// multiplicity (1, 2, 4 or 8), so the cost is ~n⁴/8 table look-ups (n = |matches|; 22k for
-/// n = 20), with no heap allocation for n ≤ 64. Repeated indices in `matches` are allowed
-/// (positions are what is summed over). Empty `matches` → 0.
+/// n = 20), ~1.3–2.5 ns each: measured ~2 µs for n = 10 and 30–55 µs for n = 20 (shared,
+/// loaded machine), with no heap allocation for n ≤ 64. Repeated indices in `matches` are allowed
+/// (positions are what is summed over; repeated source indices take a slightly slower path).
+/// The order of `matches` does not matter. Empty `matches` → 0.
 ///
 /// Use the raw sum (this function, `icd_increment`) inside a search over correspondences of
 /// growing size: it never decreases when a match is added, so it is a valid bound for pruning.
@@ -182,7 +199,8 @@ double icd_normalized(const IntersectionConfiguration& source, const Intersectio
                       const std::vector<std::pair<int, int>>& matches);
 
 /// \brief ICD(matches_so_far ∪ {new_match}) − ICD(matches_so_far): the terms that involve the
-/// new match (≥ 0), in ~n³/2 look-ups instead of ~n⁴/8. For a depth-first search.
+/// new match (≥ 0), in ~n³/2 look-ups instead of ~n⁴/8 (measured ~1 µs for 10 previous
+/// matches, 13–30 µs for 19). For a depth-first search. No heap allocation for n ≤ 63.
 /// \throw InvalidInputError as `intersection_configuration_distance`.
 double icd_increment(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
                      const std::vector<std::pair<int, int>>& matches_so_far,

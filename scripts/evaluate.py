@@ -1,0 +1,792 @@
+#!/usr/bin/env python3
+"""Evaluation harness of the correspondence engine (issue 3): both modes on the shared benchmark data.
+
+Run from the repository root (the data are read in place from ../shared/data, never copied):
+
+    PYTHONPATH=build/python /usr/bin/python3 scripts/evaluate.py --quick
+    PYTHONPATH=build/python /usr/bin/python3 scripts/evaluate.py --out-md /tmp/eval.md --out-json /tmp/eval.json
+    PYTHONPATH=build/python /usr/bin/python3 scripts/evaluate.py --self-check
+
+Pairs
+-----
+Read from ``<data>/pairs.tsv`` (category, source, target, ground-truth column). Default categories:
+``tosca-intra``, ``quadruped-cross``, ``human-cross``, ``shrec-*`` and the harness's composites
+``composite-*``; the BCICP "dense" rows (``faust``, ``tosca-noniso``) only when asked
+(``--categories faust,tosca-noniso`` or ``dense`` or ``all``). The issue's cross-class humans
+(david0, michael0, victoria0, gorilla1) are completed to all six combinations: the three not in
+pairs.tsv are added (marked "+") with the landmark files of the same meshes in pairs.tsv.
+Every mesh is prepared once per mode (``symcorr.prepare``) and reused by all its pairs; every
+(pair, mode) is matched with ``symcorr.match(P, Q, mode=..., orientation=True)``.
+
+Ground truth (all distances are heat-method geodesics, ``symcorr.HeatMethodSolver``)
+------------------------------------------------------------------------------------
+Let s be the source feature's ``surface_vertex`` and t the matched target feature's, A_S and A_T
+the surface areas, and "landmark of s" the landmark row k whose source vertex is geodesically
+nearest to s (on the source), if it lies within 0.1·sqrt(A_S); otherwise s has no landmark.
+
+* ``index`` rows (TOSCA same class): the image of s is target vertex s. Every match is evaluable.
+  Flip image: the target landmark k' paired with the landmark k of s in ``<class>.sym.info``
+  (only when s has a landmark).
+* ``landmarks`` rows: the image of s is target landmark k (row k <-> row k; .pid/.vts first
+  integer = 0-based vertex id; TOSCA quadrupeds and SHREC fourlegs share one 21-landmark scheme,
+  humans one 36-landmark scheme). If s has no landmark the match is *unevaluable*: counted and
+  reported, left out of precision. Flip image: target landmark k' (sym.info swap pair of k).
+* ``octopus`` rows (SHREC 121-124): the two leg rows of ``corrs/7.sym.info`` are the leg
+  junctions (1,3,...,15) and the leg tips (2,4,...,16) — checked against the names of
+  ``corrs/c7.info`` — and 0 / 17 are the body centre top / bottom. Since the legs are numbered
+  counter-clockwise from an arbitrary leg, the ground truth is known only up to the octopus's
+  rotation (and reflection): a match whose source landmark is a leg junction (tip) is correct
+  when t is near ANY leg junction (tip) of the target; the centres must go to the same centre.
+  Strict = flip-allowed for the octopus. The JSON (and the table's note) also gives a stricter
+  figure: the best single rotation of the leg numbering applied to all matches at once (and the
+  best rotation-or-reflection).
+* ``dense`` rows (BCICP, 1-based): like ``landmarks`` with every row a landmark; flip image from
+  ``<target>.sym.vts``.
+
+A match is correct ("strict") when the geodesic distance on the target from t to the image is
+<= 0.25·sqrt(A_T); "flip allowed" also accepts the flip image. Precision = correct / evaluable.
+
+Recall: a landmark k is *recoverable* when its source vertex lies within 0.1·sqrt(A_S) of some
+source feature's surface vertex AND its target counterpart (for the octopus: any landmark of the
+same type) within 0.1·sqrt(A_T) of some target feature's surface vertex. It is *recalled* when a
+match (f, g) exists with f's surface vertex within 0.1·sqrt(A_S) of landmark k on the source and
+g's within 0.25·sqrt(A_T) of its counterpart (flip recall: or of the swapped landmark).
+Recall = recalled / recoverable; it is counted per landmark (not per match) so it cannot exceed 1.
+
+Composites (built by the harness in a temporary directory, never in the repository)
+------------------------------------------------------------------------------------
+From a few human source meshes of pairs.tsv and the ground truth of their pairs.tsv rows
+(SHREC'07 1->2: stick and two; 3->4: stick; TOSCA michael0->michael1: stick and two):
+* ``composite-stick``: the human + a capsule (closed cylinder with hemispherical caps, length
+  H/2, radius 0.018·H, H = heel-to-head-top height) through the right hand (fingers/palm,
+  pointing forward) + a closed box under the feet whose top lies 0.012·H above the soles.
+* ``composite-two``: two copies of the human, the second translated sideways so that its left
+  hand sinks into the first copy's right hand.
+Each is concatenated into one mesh (numpy), prepared and matched (as source) against the plain
+target. Only source features whose surface_vertex < #V of the human (for ``composite-two`` the
+first copy) are evaluated, with the plain human's geodesics and area. Matches of other source
+features land "on the props" (for composite-two: on the second copy) and are failures: the
+table gives their count and the precision counting them as wrong.
+
+Self-check (``--self-check``)
+-----------------------------
+For wolf0 (index), SHREC human 1 (landmarks) and SHREC octopus 121 (octopus): a synthetic
+identity matching (every feature to itself) must give precision 1.0 strict and recall 1.0
+(tests the ground-truth plumbing alone), the matcher on (P, P) should give 1.0 strict; a random
+derangement is printed as a negative control; on wolf0->wolf1 an oracle matching (each source
+feature to the target feature nearest its true image) and its left/right mirror (nearest to the
+swapped landmark) check the flip logic, and index vs landmark ground truth are compared.
+
+Output: a per-pair table, a composite table, a category × mode summary with thesis − electors,
+preparation and matching times, harness diagnostics (landmarks never near a feature node,
+suspicious surface vertices) and the wrong matches by landmark name — Markdown on stdout (and
+``--out-md``), JSON with every match's verdict in ``--out-json``. Progress goes to stderr.
+A pair that raises (``symcorr.Error`` or anything else) becomes an error row.
+"""
+import argparse
+import datetime
+import fnmatch
+import itertools
+import json
+import math
+import os
+import random
+import shutil
+import sys
+import tempfile
+import time
+import traceback
+
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+sys.path.insert(0, HERE)
+
+try:
+    import symcorr
+except ImportError:  # fall back to the in-tree build
+    sys.path.insert(0, os.path.join(REPO, "build", "python"))
+    import symcorr
+
+import eval_lib as E  # noqa: E402
+
+DEFAULT_CATEGORIES = ["tosca-intra", "quadruped-cross", "human-cross", "shrec-*", "composite-*"]
+DENSE_CATEGORIES = ["faust", "tosca-noniso"]
+# (kind, base human). SHREC human 3 lies nearly horizontal with its hands at different heights, so a
+# sideways shift cannot make its hands meet: it gets the stick only.
+COMPOSITES = [("stick", "shrec07/1.off"), ("two", "shrec07/1.off"), ("stick", "shrec07/3.off"),
+              ("stick", "tosca/michael0.off"), ("two", "tosca/michael0.off")]
+QUICK = {("tosca/wolf0.off", "tosca/wolf1.off"), ("tosca/cat0.off", "tosca/cat1.off"),
+         ("shrec07/1.off", "shrec07/2.off"), ("shrec07/381.off", "shrec07/382.off"),
+         ("composite-stick:shrec07/1.off", "shrec07/2.off")}
+TARGETS = {  # issue 3 "Targets" (thesis mode, strict precision)
+    "tosca-intra": 0.95, "quadruped-cross": 0.85, "human-cross": 0.85, "shrec-": 0.85, "composite-": 0.85,
+}
+
+
+def log(*a):
+    print(*a, file=sys.stderr, flush=True)
+
+
+def mesh_label(key):
+    if key.startswith("composite-"):
+        kind, base = key.split(":", 1)
+        return "%s(%s)" % (kind.replace("composite-", ""), os.path.basename(base).replace(".off", ""))
+    return os.path.basename(key).replace(".off", "")
+
+
+def fmt(x, nd=2):
+    if x is None:
+        return "n/a"
+    if isinstance(x, float):
+        if math.isnan(x):
+            return "n/a"
+        return ("%." + str(nd) + "f") % x
+    return str(x)
+
+
+def signed(x):
+    return "n/a" if x is None else "%+.2f" % x
+
+
+# ----------------------------------------------------------------------------- pairs
+
+class Job:
+    def __init__(self, category, source, target, gt_spec, extra=False, composite=None, base=None):
+        self.category = category
+        self.source = source  # data-relative mesh path, or "composite-<kind>:<base>"
+        self.target = target
+        self.gt_spec = gt_spec
+        self.extra = extra
+        self.composite = composite
+        self.base = base or source  # the plain mesh whose geometry/ground truth the source uses
+
+
+def read_pairs(data):
+    rows = []
+    with open(os.path.join(data, "pairs.tsv")) as fh:
+        for line in fh:
+            if not line.strip() or line.startswith("#"):
+                continue
+            cols = line.rstrip("\n").split("\t")
+            if len(cols) < 4:
+                continue
+            rows.append(tuple(c.strip() for c in cols[:4]))
+    return rows
+
+
+def build_jobs(data, categories, quick):
+    rows = read_pairs(data)
+    jobs = [Job(*r) for r in rows]
+    # --- complete the cross-class humans of the issue to all combinations
+    humans = []
+    lm_of, sym_of = {}, {}
+    for cat, s, t, spec in rows:
+        toks = spec.split()
+        if toks[0] in ("index", "landmarks"):
+            lm_of.setdefault(s, toks[1])
+            lm_of.setdefault(t, toks[2])
+            if len(toks) > 3:
+                sym_of.setdefault(s, toks[3])
+        if cat == "human-cross":
+            for m in (s, t):
+                if m not in humans:
+                    humans.append(m)
+    have = {(s, t) for _, s, t, _ in rows} | {(t, s) for _, s, t, _ in rows}
+    for a, b in itertools.combinations(humans, 2):
+        if (a, b) in have or a not in lm_of or b not in lm_of:
+            continue
+        sym = sym_of.get(a) or lm_of[a].replace(".pid", ".sym.info")
+        if not os.path.exists(os.path.join(data, sym)):
+            continue
+        jobs.append(Job("human-cross", a, b, "landmarks %s %s %s" % (lm_of[a], lm_of[b], sym), extra=True))
+    # --- composites: from the pairs.tsv row of each base human
+    for kind, base in COMPOSITES:
+        row = next((r for r in rows if r[1] == base and r[0] in ("tosca-intra", "shrec-human")), None)
+        if row is not None:
+            jobs.append(Job("composite-" + kind, "composite-%s:%s" % (kind, base), row[2], row[3],
+                            composite=kind, base=base))
+    pats = []
+    for c in categories:
+        if c == "all":
+            pats += ["*"]
+        elif c == "dense":
+            pats += DENSE_CATEGORIES
+        else:
+            pats.append(c)
+    jobs = [j for j in jobs if any(fnmatch.fnmatch(j.category, p) for p in pats)]
+    if quick:
+        jobs = [j for j in jobs if (j.source, j.target) in QUICK]
+    return jobs
+
+
+# ----------------------------------------------------------------------------- runner
+
+class Runner:
+    def __init__(self, data, args, tmpdir):
+        self.data = data
+        self.args = args
+        self.tmpdir = tmpdir
+        self.meshes = {}  # key -> MeshData
+        self.prepared = {}  # (key, mode) -> dict(shape|error, seconds)
+        self.composites = {}  # key -> (V, F, info, path)
+        self.coverage = {}  # (key, mode, lmfile) -> (near, never)
+        self.sanity = {}  # (key, mode) -> [issues]
+
+    # -- meshes
+    def mesh(self, key):
+        if key not in self.meshes:
+            V, F = symcorr.read_mesh(os.path.join(self.data, key))
+            self.meshes[key] = E.MeshData(symcorr, key, V, F)
+        return self.meshes[key]
+
+    def composite(self, key, lm_rel):
+        if key not in self.composites:
+            kind, base = key.split(":", 1)
+            M = self.mesh(base)
+            L = E.read_ids(os.path.join(self.data, lm_rel))
+            if len(L) < 36:
+                raise ValueError("composite base %s has no 36-landmark human scheme" % base)
+            build = E.stick_and_block if kind == "composite-stick" else E.two_humans
+            V, F, info = build(M.V, M.F.astype(np.int64), L)
+            path = os.path.join(self.tmpdir, mesh_label(key).replace("(", "_").replace(")", "") + ".off")
+            symcorr.write_mesh(path, V, F)
+            info["file"] = path
+            info["vertices"] = len(V)
+            info["faces"] = len(F)
+            self.composites[key] = (V, F, info, path)
+        return self.composites[key]
+
+    def prepare(self, key, mode, lm_rel=None):
+        k = (key, mode)
+        if k not in self.prepared:
+            t = time.perf_counter()
+            try:
+                if key.startswith("composite-"):
+                    V, F, _, _ = self.composite(key, lm_rel)
+                else:
+                    M = self.mesh(key)
+                    V, F = M.V, M.F.astype(np.int32)
+                t = time.perf_counter()
+                P = symcorr.prepare((V, F), mode=mode, name=key)
+                dt = time.perf_counter() - t
+                self.prepared[k] = {"shape": P, "seconds": dt, "n_features": P.n_features,
+                                    "messages": list(P.messages), "vertices": len(V), "faces": len(F)}
+                log("    prepared %s [%s]: %d features in %.2f s%s" % (
+                    key, mode, P.n_features, dt, (" (" + "; ".join(P.messages) + ")") if P.messages else ""))
+            except Exception as ex:  # symcorr.Error or anything else: cached as an error
+                self.prepared[k] = {"error": "%s: %s" % (type(ex).__name__, ex),
+                                    "seconds": time.perf_counter() - t}
+                log("    prepare FAILED %s [%s]: %s" % (key, mode, self.prepared[k]["error"]))
+        return self.prepared[k]
+
+    # -- one pair in one mode
+    def run(self, job, mode):
+        t0 = time.perf_counter()
+        row = {"category": job.category, "source": job.source, "target": job.target, "mode": mode,
+               "extra": job.extra, "composite": job.composite, "gt": job.gt_spec}
+        try:
+            S = self.mesh(job.base)
+            T = self.mesh(job.target)
+            gt = E.build_ground_truth(self.data, job.gt_spec, job.base, job.target, S.n, T.n)
+            row["gt_desc"] = gt.desc
+            lm_rel = job.gt_spec.split()[1]
+            ps = self.prepare(job.source, mode, lm_rel)
+            pt = self.prepare(job.target, mode)
+            row["prepare_source_s"] = ps.get("seconds")
+            row["prepare_target_s"] = pt.get("seconds")
+            if "error" in ps or "error" in pt:
+                raise RuntimeError("prepare failed: " + "; ".join(p["error"] for p in (ps, pt) if "error" in p))
+            tm = time.perf_counter()
+            res = symcorr.match(ps["shape"], pt["shape"], mode=mode, orientation=not self.args.no_orientation,
+                                disable=self.args.disable)
+            row["match_ms"] = 1000.0 * (time.perf_counter() - tm)
+            row["match_timings_ms"] = res.get("timings_ms", {})
+            st = res.get("stats", {})
+            row["stats"] = {k: st.get(k) for k in ("budget_hit", "tree_nodes_visited", "candidates", "icd",
+                                                    "sa_iterations", "sa_accepted")}
+            row["messages"] = list(res.get("messages", []))
+            src, tgt = res["source"], res["target"]
+            row["oriented"] = [src.get("oriented"), tgt.get("oriented")]
+            row["n_features"] = [len(src["feature_nodes"]), len(tgt["feature_nodes"])]
+            human_n = S.n if job.composite else None
+            ev = E.evaluate(gt, res["matches"], src["feature_nodes"], tgt["feature_nodes"], S, T, human_n=human_n)
+            if job.composite == "two":
+                # the second copy is the same human: score its matches with the shifted ids (JSON only)
+                shifted = [dict(f, surface_vertex=int(f["surface_vertex"]) - S.n)
+                           if S.n <= int(f["surface_vertex"]) < 2 * S.n else f for f in src["feature_nodes"]]
+                ev2 = E.evaluate(gt, res["matches"], shifted, tgt["feature_nodes"], S, T, human_n=None)
+                row["either_copy"] = {k: ev2[k] for k in ("evaluable", "correct_strict", "correct_flip",
+                                                          "precision_strict", "precision_flip")}
+            row.update(ev)
+            row["source_features"] = src["feature_nodes"]
+            row["target_features"] = tgt["feature_nodes"]
+            row["symmetry_pairs"] = [src.get("symmetry_pairs"), tgt.get("symmetry_pairs")]
+            self._diagnose(job, mode, gt, src, tgt, S, T)
+        except Exception as ex:
+            row["error"] = "%s: %s" % (type(ex).__name__, ex)
+            if not isinstance(ex, (symcorr.Error, RuntimeError)):
+                row["traceback"] = traceback.format_exc()
+        row["pair_s"] = time.perf_counter() - t0
+        return row
+
+    def _diagnose(self, job, mode, gt, src, tgt, S, T):
+        lm_s, lm_t = job.gt_spec.split()[1], job.gt_spec.split()[2]
+        n_src = self.composites[job.source][2]["vertices"] if job.composite else None
+        for key, M, feats, L, names, lm, ntot, vc in (
+                (job.source, S, src["feature_nodes"], gt.LS, gt.names_S, lm_s, n_src, src.get("vertex_count")),
+                (job.target, T, tgt["feature_nodes"], gt.LT, gt.names_T, lm_t, None, tgt.get("vertex_count"))):
+            ck = (key, mode, lm)
+            nm = lambda k: names[k] if names and k < len(names) else "lm%d" % k  # noqa: E731
+            if ck not in self.coverage and gt.form != "dense":
+                near, never = E.landmark_coverage(names, L, feats, M)
+                self.coverage[ck] = {"near": [nm(k) for k in near], "total": len(L), "never": [nm(k) for k in never],
+                                     "scheme": tuple(names) if names else (lm,)}
+            if (key, mode) not in self.sanity:
+                self.sanity[(key, mode)] = E.feature_sanity(feats, M, vertex_count=vc, n_total=ntot)
+
+
+# ----------------------------------------------------------------------------- report
+
+def per_pair_table(rows):
+    out = ["| category | source | target | mode | #matches | evaluable | unevaluable | P strict | P flip "
+           "| R strict | R flip | prep src s | prep tgt s | match ms | pair s | note |",
+           "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for r in rows:
+        if r.get("composite"):
+            continue
+        note = []
+        if r.get("error"):
+            note.append("ERROR " + r["error"][:120])
+        if r.get("octopus_consistent"):
+            oc = r["octopus_consistent"]
+            note.append("one rotation %s / +reflection %s" % (fmt(oc["precision_rotation"]),
+                                                             fmt(oc["precision_rotation_or_reflection"])))
+        if r.get("stats", {}).get("budget_hit"):
+            note.append("budget hit")
+        if r.get("warnings"):
+            note.append("; ".join(r["warnings"]))
+        out.append("| %s | %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            r["category"], mesh_label(r["source"]), " +" if r.get("extra") else "", mesh_label(r["target"]),
+            r["mode"], fmt(r.get("matches")), fmt(r.get("evaluable")), fmt(r.get("unevaluable")),
+            fmt(r.get("precision_strict")), fmt(r.get("precision_flip")), fmt(r.get("recall_strict")),
+            fmt(r.get("recall_flip")), fmt(r.get("prepare_source_s")), fmt(r.get("prepare_target_s")),
+            fmt(r.get("match_ms"), 1), fmt(r.get("pair_s"), 1), "; ".join(note)))
+    return out
+
+
+def composite_table(rows):
+    rs = [r for r in rows if r.get("composite")]
+    if not rs:
+        return []
+    out = ["| composite | target | mode | #matches | on human | evaluable | P strict | P flip | R strict "
+           "| on props | P strict (props = wrong) | prep src s | match ms | note |",
+           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+    for r in rs:
+        note = []
+        if r.get("error"):
+            note.append("ERROR " + r["error"][:120])
+        if r.get("either_copy"):
+            note.append("2nd copy = human: P strict %s" % fmt(r["either_copy"]["precision_strict"]))
+        out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            mesh_label(r["source"]), mesh_label(r["target"]), r["mode"], fmt(r.get("matches")),
+            fmt(r.get("human_part_matches")), fmt(r.get("evaluable")), fmt(r.get("precision_strict")),
+            fmt(r.get("precision_flip")), fmt(r.get("recall_strict")), fmt(r.get("prop_matches")),
+            fmt(r.get("precision_strict_with_props")), fmt(r.get("prepare_source_s")),
+            fmt(r.get("match_ms"), 1), "; ".join(note)))
+    return out
+
+
+def mean(xs):
+    xs = [x for x in xs if x is not None]
+    return sum(xs) / len(xs) if xs else None
+
+
+def summarize(rows, modes):
+    cats = []
+    for r in rows:
+        if r["category"] not in cats:
+            cats.append(r["category"])
+    summary = []
+    for c in cats:
+        entry = {"category": c, "pairs": len({(r["source"], r["target"]) for r in rows if r["category"] == c})}
+        for m in modes:
+            rs = [r for r in rows if r["category"] == c and r["mode"] == m]
+            ok = [r for r in rs if not r.get("error")]
+            ev = sum(r.get("evaluable", 0) for r in ok)
+            entry[m] = {
+                "errors": len(rs) - len(ok),
+                "precision_strict": mean([r.get("precision_strict") for r in ok]),
+                "precision_flip": mean([r.get("precision_flip") for r in ok]),
+                "recall_strict": mean([r.get("recall_strict") for r in ok]),
+                "recall_flip": mean([r.get("recall_flip") for r in ok]),
+                "pooled_precision_strict": sum(r.get("correct_strict", 0) for r in ok) / ev if ev else None,
+                "matches": sum(r.get("matches", 0) for r in ok),
+                "evaluable": ev,
+                "unevaluable": sum(r.get("unevaluable", 0) for r in ok),
+                "prop_matches": sum(r.get("prop_matches", 0) for r in ok),
+                "match_ms_mean": mean([r.get("match_ms") for r in ok]),
+            }
+        if "thesis" in modes and "electors" in modes:
+            entry["diff"] = {}
+            for k in ("precision_strict", "precision_flip", "recall_strict"):
+                a, b = entry["thesis"][k], entry["electors"][k]
+                entry["diff"][k] = None if a is None or b is None else a - b
+        summary.append(entry)
+    return summary
+
+
+def target_of(cat):
+    for k, v in TARGETS.items():
+        if cat == k or (k.endswith("-") and cat.startswith(k)):
+            return v
+    return None
+
+
+def summary_table(summary, modes):
+    both = "thesis" in modes and "electors" in modes
+    head = "| category | pairs |"
+    sep = "|---|---:|"
+    for m in modes:
+        head += " %s P strict | %s P flip | %s recall |" % (m, m, m)
+        sep += "---:|---:|---:|"
+    if both:
+        head += " Δ P strict | Δ P flip | Δ recall |"
+        sep += "---:|---:|---:|"
+    head += " target (thesis, strict; recall ≥ 0.8) | errors | unevaluable | on props |"
+    sep += "---|---:|---:|---:|"
+    out = [head, sep]
+    for e in summary:
+        line = "| %s | %d |" % (e["category"], e["pairs"])
+        for m in modes:
+            line += " %s | %s | %s |" % (fmt(e[m]["precision_strict"]), fmt(e[m]["precision_flip"]),
+                                         fmt(e[m]["recall_strict"]))
+        if both:
+            line += " %s | %s | %s |" % (signed(e["diff"]["precision_strict"]), signed(e["diff"]["precision_flip"]),
+                                         signed(e["diff"]["recall_strict"]))
+        tgt = target_of(e["category"])
+        th = e.get("thesis", {})
+        if tgt is not None and th:
+            met = (th.get("precision_strict") or 0) >= tgt and (th.get("recall_strict") or 0) >= 0.8
+            if e["category"].startswith("composite-"):
+                met = (th.get("precision_strict") or 0) >= tgt and th.get("prop_matches", 0) == 0
+            line += " ≥ %.2f: %s |" % (tgt, "met" if met else "not met")
+        else:
+            line += " - |"
+        line += " %s | %s | %s |" % ("/".join(str(e[m]["errors"]) for m in modes),
+                                      "/".join(str(e[m]["unevaluable"]) for m in modes),
+                                      "/".join(str(e[m]["prop_matches"]) for m in modes))
+        out.append(line)
+    return out
+
+
+def prepare_table(runner, modes):
+    keys = []
+    for (k, m) in runner.prepared:
+        if k not in keys:
+            keys.append(k)
+    head = "| mesh | #V | #F |" + "".join(" %s features | %s prepare s |" % (m, m) for m in modes) + " messages |"
+    out = [head, "|---|---:|---:|" + "---:|---:|" * len(modes) + "---|"]
+    for k in keys:
+        p0 = next((runner.prepared[(k, m)] for m in modes if (k, m) in runner.prepared), {})
+        line = "| %s | %s | %s |" % (mesh_label(k), fmt(p0.get("vertices")), fmt(p0.get("faces")))
+        msgs = []
+        for m in modes:
+            p = runner.prepared.get((k, m), {})
+            line += " %s | %s |" % (fmt(p.get("n_features")) if "error" not in p else "ERR", fmt(p.get("seconds")))
+            if p.get("error"):
+                msgs.append("%s: %s" % (m, p["error"]))
+            elif p.get("messages"):
+                msgs.append("%s: %s" % (m, "; ".join(p["messages"])))
+        out.append(line + " %s |" % ("; ".join(sorted(set(msgs)))[:200]))
+    return out
+
+
+def failures_section(rows):
+    out = []
+    for r in rows:
+        if r.get("error") or not r.get("details"):
+            continue
+        bad = [d for d in r["details"] if d.get("verdict") in ("wrong", "flip", "prop")]
+        unev = [d for d in r["details"] if d.get("verdict") == "unevaluable"]
+        if not bad and not unev:
+            continue
+        items = []
+        for d in bad:
+            if d["verdict"] == "prop":
+                items.append("PROP f%d(%s)→%s" % (d["source"], d["source_kind"],
+                                                  E.short_name(d.get("target_nearest_landmark"))))
+                continue
+            src = E.short_name(d["source_landmark"]) if d.get("source_landmark") else (
+                "%s v%d (no landmark)" % (d["source_kind"], d["source_vertex"]))
+            items.append("%s%s→%s (%.2f)" % ("FLIP " if d["verdict"] == "flip" else "", src,
+                                             E.short_name(d.get("target_nearest_landmark")),
+                                             d.get("error", float("nan"))))
+        if unev:
+            items.append("%d unevaluable (%s)" % (len(unev), ", ".join(
+                "f%d %s %.2f" % (d["source"], d["source_kind"], d.get("source_landmark_dist") or float("nan"))
+                for d in unev)))
+        out.append("- %s→%s [%s]: %s" % (mesh_label(r["source"]), mesh_label(r["target"]), r["mode"],
+                                          "; ".join(items)))
+    return out
+
+
+def diagnostics_section(runner):
+    out = ["Landmarks within 0.1·sqrt(A) of some feature node's surface vertex (only these can count "
+           "for recall or make a landmark-GT match evaluable); modes merged when equal:", ""]
+    groups = {}
+    for (key, mode, lm), c in runner.coverage.items():
+        groups.setdefault((key, lm, tuple(c["near"])), []).append(mode)
+    for (key, lm, near), ms in groups.items():
+        c = runner.coverage[(key, ms[0], lm)]
+        out.append("- %s [%s] (%s): %d/%d near: %s" % (
+            mesh_label(key), ",".join(ms), os.path.basename(lm), len(near), c["total"],
+            ", ".join(E.short_name(n) for n in near) or "-"))
+    schemes = {}
+    for (key, mode, lm), c in runner.coverage.items():
+        sc = schemes.setdefault(c["scheme"], {"meshes": set(), "ever": set()})
+        sc["meshes"].add(key)
+        sc["ever"].update(c["near"])
+    out += ["", "Landmarks never near a feature node on ANY mesh of their scheme (structurally unreachable "
+            "for this feature-node definition):", ""]
+    for scheme, sc in schemes.items():
+        never = [n for n in scheme if n not in sc["ever"]]
+        out.append("- %d-landmark scheme (%d meshes): %d never near: %s" % (
+            len(scheme), len(sc["meshes"]), len(never), ", ".join(E.short_name(n) for n in never) or "-"))
+    merged = {}
+    for (key, mode), v in runner.sanity.items():
+        if v:
+            merged.setdefault((key, tuple(v)), []).append(mode)
+    out += ["", "Feature-node sanity (surface vertex range, duplicates, distance from the node > 0.15·sqrt(A)):", ""]
+    if not merged:
+        out.append("- no issues")
+    for (key, v), ms in merged.items():
+        out.append("- %s [%s]: %s" % (mesh_label(key), ",".join(ms), "; ".join(v)))
+    return out
+
+
+def render(rows, runner, modes, args, runtime, selfcheck=None):
+    summary = summarize(rows, modes)
+    md = ["# symcorr evaluation", ""]
+    md.append("Data `%s`, modes %s, orientation test %s%s, %s. Runtime %.1f s. Protocol: scripts/evaluate.py docstring "
+              "(correct ⇔ geodesic error ≤ 0.25·sqrt(A_target); landmark of a feature ⇔ within 0.1·sqrt(A_source)). "
+              "`+` = pair added by the harness (not in pairs.tsv). R = recall (per landmark)." % (
+                  args.data, ", ".join(modes), "off" if args.no_orientation else "on",
+                  (", disabled: " + ",".join(args.disable)) if args.disable else "",
+                  datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), runtime))
+    md += ["", "## Per pair", ""] + per_pair_table(rows)
+    ct = composite_table(rows)
+    if ct:
+        md += ["", "## Composite objects (source) against a plain human (target)", ""]
+        md += ["Composite meshes: " + "; ".join("%s: %d V / %d F" % (mesh_label(k), v[2]["vertices"], v[2]["faces"])
+                                              for k, v in runner.composites.items()), ""]
+        md += ct
+    md += ["", "## Summary per category × mode (mean over pairs; Δ = thesis − electors)", ""]
+    md += summary_table(summary, modes)
+    md += ["", "## Per-shape preparation and matching time", ""] + prepare_table(runner, modes)
+    for m in modes:
+        ms = [r["match_ms"] for r in rows if r["mode"] == m and r.get("match_ms") is not None]
+        if ms:
+            md.append("")
+            md.append("Matching (%s): mean %.1f ms, median %.1f ms, max %.1f ms over %d pairs." % (
+                m, sum(ms) / len(ms), float(np.median(ms)), max(ms), len(ms)))
+    md += ["", "## Harness diagnostics", ""] + diagnostics_section(runner)
+    if not args.no_details:
+        md += ["", "## Wrong matches (source landmark → nearest target landmark, error in sqrt(A_T))", ""]
+        md += failures_section(rows) or ["- none"]
+    if selfcheck:
+        md += ["", "## Self-check", ""] + selfcheck["lines"]
+    return "\n".join(md) + "\n", summary
+
+
+# ----------------------------------------------------------------------------- self-check
+
+def self_check(runner, modes):
+    data = runner.data
+    rows = {r[1]: r for r in read_pairs(data)}
+    lines = []
+    ok = True
+    cases = [("tosca/wolf0.off", "index tosca/corrs/wolf.pid tosca/corrs/wolf.pid tosca/corrs/wolf.sym.info")]
+    for mesh in ("shrec07/1.off", "shrec07/121.off"):
+        spec = rows[mesh][3].split()
+        lm = spec[1]
+        if spec[0] == "octopus":
+            cases.append((mesh, "octopus %s %s" % (lm, lm)))
+        else:
+            cases.append((mesh, "landmarks %s %s %s" % (lm, lm, spec[3])))
+    lines.append("| mesh | ground truth | mode | identity (synthetic) P strict / R strict | matcher on (P, P): "
+                 "#matches, P strict, P flip, identity map? | random derangement P strict |")
+    lines.append("|---|---|---|---|---|---|")
+    rng = random.Random(1)
+    for mesh, spec in cases:
+        M = runner.mesh(mesh)
+        gt = E.build_ground_truth(data, spec, mesh, mesh, M.n, M.n)
+        for mode in modes:
+            p = runner.prepare(mesh, mode)
+            if "error" in p:
+                lines.append("| %s | %s | %s | prepare error: %s | | |" % (mesh, spec.split()[0], mode, p["error"]))
+                ok = False
+                continue
+            res = symcorr.match(p["shape"], p["shape"], mode=mode)
+            feats = res["source"]["feature_nodes"]
+            ident = [{"source": f["id"], "target": f["id"]} for f in feats]
+            ev_id = E.evaluate(gt, ident, feats, feats, M, M)
+            ev_m = E.evaluate(gt, res["matches"], feats, res["target"]["feature_nodes"], M, M)
+            is_id = all(m["source"] == m["target"] for m in res["matches"])
+            ids = [f["id"] for f in feats]
+            perm = ids[:]
+            while len(perm) > 1 and any(a == b for a, b in zip(ids, perm)):
+                rng.shuffle(perm)
+            ev_r = E.evaluate(gt, [{"source": a, "target": b} for a, b in zip(ids, perm)], feats, feats, M, M)
+            good = ev_id["precision_strict"] == 1.0 and ev_id["recall_strict"] in (1.0, None)
+            ok &= good
+            lines.append("| %s | %s | %s | %s / %s (%d evaluable)%s | %d, %s, %s, %s | %s |" % (
+                mesh_label(mesh), spec.split()[0], mode, fmt(ev_id["precision_strict"]), fmt(ev_id["recall_strict"]),
+                ev_id["evaluable"], "" if good else " **FAIL**", len(res["matches"]), fmt(ev_m["precision_strict"]),
+                fmt(ev_m["precision_flip"]), "yes" if is_id and len(res["matches"]) == len(feats) else "no",
+                fmt(ev_r["precision_strict"])))
+    # oracle and mirrored oracle on wolf0 -> wolf1; index vs landmark ground truth
+    S, T = runner.mesh("tosca/wolf0.off"), runner.mesh("tosca/wolf1.off")
+    gti = E.build_ground_truth(data, cases[0][1], "tosca/wolf0.off", "tosca/wolf1.off", S.n, T.n)
+    gtl = E.build_ground_truth(data, cases[0][1].replace("index", "landmarks"), "tosca/wolf0.off",
+                               "tosca/wolf1.off", S.n, T.n)
+    lines.append("")
+    for mode in modes:
+        P, Q = runner.prepare("tosca/wolf0.off", mode), runner.prepare("tosca/wolf1.off", mode)
+        if "error" in P or "error" in Q:
+            continue
+        res = symcorr.match(P["shape"], Q["shape"], mode=mode)
+        sf, tf = res["source"]["feature_nodes"], res["target"]["feature_nodes"]
+        DT = T.dist_from([f["surface_vertex"] for f in tf])
+        DS = S.dist_from([f["surface_vertex"] for f in sf])
+        perm = E.sym_permutation(os.path.join(data, "tosca/corrs/wolf.sym.info"), len(gti.LS))
+        oracle, mirror = [], []
+        for f in sf:
+            j = int(np.argmin(DT[f["surface_vertex"], :]))
+            oracle.append({"source": f["id"], "target": tf[j]["id"]})
+            col = DS[gti.LS, sf.index(f)]
+            k = int(np.argmin(col))
+            if col[k] <= E.RHO * S.sqrt_area and perm[k] != k:
+                j2 = int(np.argmin(DT[gti.LT[perm[k]], :]))
+                if DT[gti.LT[perm[k]], j2] <= E.RHO * T.sqrt_area:  # a target feature sits on the swapped landmark
+                    mirror.append({"source": f["id"], "target": tf[j2]["id"]})
+        eo = E.evaluate(gti, oracle, sf, tf, S, T)
+        em = E.evaluate(gti, mirror, sf, tf, S, T)
+        ei = E.evaluate(gti, res["matches"], sf, tf, S, T)
+        el = E.evaluate(gtl, res["matches"], sf, tf, S, T)
+        agree = sum(1 for a, b in zip(ei["details"], el["details"])
+                    if b["verdict"] != "unevaluable" and (a["verdict"] == "correct") == (b["verdict"] == "correct"))
+        n_l = sum(1 for b in el["details"] if b["verdict"] != "unevaluable")
+        ok &= eo["precision_strict"] is not None and eo["precision_strict"] >= 0.9
+        ok &= em["precision_flip"] in (None, 1.0)
+        lines.append("- wolf0→wolf1 [%s]: oracle (nearest target feature to the true image) P strict %s, R strict %s; "
+                     "mirrored oracle (to the target feature on the swapped landmark, %d matches) P strict %s, "
+                     "P flip %s; matcher: index GT "
+                     "P strict %s vs landmark GT %s (%d/%d landmark-evaluable verdicts agree)." % (
+                         mode, fmt(eo["precision_strict"]), fmt(eo["recall_strict"]), len(mirror),
+                         fmt(em["precision_strict"]), fmt(em["precision_flip"]), fmt(ei["precision_strict"]),
+                         fmt(el["precision_strict"]), agree, n_l))
+    lines.append("")
+    lines.append("Ground-truth logic self-check: **%s**" % ("PASS" if ok else "FAIL"))
+    return {"ok": ok, "lines": lines}
+
+
+# ----------------------------------------------------------------------------- main
+
+def jsonable(o):
+    if isinstance(o, dict):
+        return {str(k): jsonable(v) for k, v in o.items()}
+    if isinstance(o, (list, tuple)):
+        return [jsonable(v) for v in o]
+    if isinstance(o, (np.integer,)):
+        return int(o)
+    if isinstance(o, (np.floating, float)):
+        return None if not math.isfinite(float(o)) else float(o)
+    return o
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0],
+                                 formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--data", default=os.path.normpath(os.path.join(REPO, "..", "shared", "data")))
+    ap.add_argument("--modes", default="thesis,electors")
+    ap.add_argument("--categories", default=",".join(DEFAULT_CATEGORIES),
+                    help="comma-separated category names or patterns (shrec-*, composite-*, dense, all)")
+    ap.add_argument("--out-md")
+    ap.add_argument("--out-json")
+    ap.add_argument("--quick", action="store_true", help="wolf0-1, cat0-1, shrec 1-2, 381-382, one composite")
+    ap.add_argument("--self-check", action="store_true", help="only the ground-truth self-check (identity etc.)")
+    ap.add_argument("--no-orientation", action="store_true", help="match with the orientation test off")
+    ap.add_argument("--disable", default="", help="comma-separated pruning tests to switch off")
+    ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
+    ap.add_argument("--keep-composites", metavar="DIR", help="keep the composite meshes in DIR (outside the repo)")
+    args = ap.parse_args(argv)
+    args.data = os.path.abspath(args.data)
+    args.disable = [d for d in args.disable.split(",") if d]
+    modes = [m for m in args.modes.split(",") if m]
+    if not os.path.exists(os.path.join(args.data, "pairs.tsv")):
+        ap.error("no pairs.tsv in %s" % args.data)
+    if args.keep_composites:
+        kc = os.path.abspath(args.keep_composites)
+        if kc == REPO or kc.startswith(REPO + os.sep):
+            ap.error("--keep-composites must be outside the repository")
+        os.makedirs(kc, exist_ok=True)
+        tmpdir = kc
+    else:
+        tmpdir = tempfile.mkdtemp(prefix="symcorr_eval_")
+    t_start = time.perf_counter()
+    runner = Runner(args.data, args, tmpdir)
+    try:
+        if args.self_check:
+            sc = self_check(runner, modes)
+            text = "# symcorr evaluation: self-check\n\n" + "\n".join(sc["lines"]) + "\n"
+            text += "\nRuntime %.1f s.\n" % (time.perf_counter() - t_start)
+            print(text)
+            if args.out_md:
+                open(args.out_md, "w").write(text)
+            if args.out_json:
+                json.dump({"format": "symcorr.evaluate/1", "self_check": sc}, open(args.out_json, "w"), indent=1)
+            return 0 if sc["ok"] else 1
+        jobs = build_jobs(args.data, [c for c in args.categories.split(",") if c], args.quick)
+        log("evaluate: %d pairs × %d modes, data %s" % (len(jobs), len(modes), args.data))
+        rows = []
+        for i, job in enumerate(jobs):
+            for mode in modes:
+                log("[%d/%d] %s %s -> %s [%s]" % (i + 1, len(jobs), job.category, job.source, job.target, mode))
+                r = runner.run(job, mode)
+                rows.append(r)
+                if r.get("error"):
+                    log("    ERROR %s (%.1f s)" % (r["error"], r["pair_s"]))
+                else:
+                    log("    %d matches, %d evaluable, P strict %s, P flip %s, R %s%s, match %.1f ms, pair %.1f s" % (
+                        r["matches"], r["evaluable"], fmt(r["precision_strict"]), fmt(r["precision_flip"]),
+                        fmt(r["recall_strict"]), (", on props %d" % r["prop_matches"]) if r.get("composite") else "",
+                        r["match_ms"], r["pair_s"]))
+        runtime = time.perf_counter() - t_start
+        text, summary = render(rows, runner, modes, args, runtime)
+        print(text)
+        if args.out_md:
+            with open(args.out_md, "w") as fh:
+                fh.write(text)
+        if args.out_json:
+            doc = {"format": "symcorr.evaluate/1", "data": args.data, "modes": modes,
+                   "orientation": not args.no_orientation, "disable": args.disable,
+                   "rho": E.RHO, "tau": E.TAU, "runtime_s": runtime, "pairs": rows, "summary": summary,
+                   "prepare": [dict({k: v for k, v in p.items() if k != "shape"}, mesh=k[0], mode=k[1])
+                               for k, p in runner.prepared.items()],
+                   "composites": {k: v[2] for k, v in runner.composites.items()},
+                   "landmark_coverage": [dict({a: b for a, b in c.items() if a != "scheme"}, mesh=k[0],
+                                              mode=k[1], landmarks=k[2]) for k, c in runner.coverage.items()],
+                   "feature_sanity": [{"mesh": k[0], "mode": k[1], "issues": v} for k, v in runner.sanity.items()]}
+            with open(args.out_json, "w") as fh:
+                json.dump(jsonable(doc), fh, indent=1)
+        log("evaluate: done in %.1f s" % runtime)
+        return 0
+    finally:
+        if not args.keep_composites:
+            shutil.rmtree(tmpdir, ignore_errors=True)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
