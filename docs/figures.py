@@ -301,10 +301,12 @@ def cmd_bench(a):
                 rows.append(cells)
     rows.sort(key=lambda c: int(c[1]))
     faces = np.array([int(c[1]) for c in rows])
-    stages = ["validate", "proxy", "decimate", "contract", "map+clean+join"]
+    stages = ["validate", "proxy", "decimate", "contract", "map+clean+join", "rest (refine_map)"]
     cols = [6, 7, 8, 9, 10]
-    colours = ["#9e9e9e", "#ff9800", "#42a5f5", "#1565c0", "#66bb6a"]
+    colours = ["#9e9e9e", "#ff9800", "#42a5f5", "#1565c0", "#66bb6a", "#ab47bc"]
     data = np.array([[float(c[i]) for i in cols] for c in rows])
+    total = np.array([float(c[11]) for c in rows])
+    data = np.concatenate([data, np.maximum(total - data.sum(axis=1), 0)[:, None]], axis=1)
     peak = np.array([float(c[14]) for c in rows])
     fig, (ax, ax2) = plt.subplots(1, 2, figsize=(14, 5.2), dpi=110, gridspec_kw=dict(width_ratios=[3, 1]))
     x = np.arange(len(rows))

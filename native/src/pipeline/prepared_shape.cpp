@@ -111,6 +111,32 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     is_feature[broadest] = true;
     S.messages.push_back("the skeleton has no junction and no end: its broadest node is used as feature node");
   }
+  // The IC table grows like m^4: keep at most kMaxFeatures feature nodes, dropping
+  // the ends with the shortest terminal links first (noise spurs of a detailed skeleton).
+  constexpr int kMaxFeatures = 60;
+  {
+    int count = static_cast<int>(std::count(is_feature.begin(), is_feature.end(), true));
+    if (count > kMaxFeatures) {
+      std::vector<std::pair<double, int>> ends;
+      for (const auto& L : S.symmetry.links)
+        for (int v : {L.from, L.to})
+          if (sk.kind[v] == NodeKind::End && is_feature[v]) ends.push_back({L.length, v});
+      std::sort(ends.begin(), ends.end());
+      for (const auto& [len, v] : ends) {
+        if (count <= kMaxFeatures) break;
+        if (!is_feature[v]) continue;
+        is_feature[v] = false;
+        --count;
+      }
+      std::vector<std::pair<double, int>> rest;
+      for (int i = 0; i < N; ++i)
+        if (is_feature[i]) rest.push_back({sk.radius[i], i});
+      std::sort(rest.begin(), rest.end());
+      for (size_t k = 0; count > kMaxFeatures && k < rest.size(); ++k, --count) is_feature[rest[k].second] = false;
+      S.messages.push_back("skeleton has too many feature nodes: kept the " + std::to_string(kMaxFeatures) +
+                           " most significant");
+    }
+  }
   S.feature_of_node.assign(N, -1);
   for (int i = 0; i < N; ++i)
     if (is_feature[i]) {
