@@ -465,6 +465,9 @@ def feature_sanity(feats, M, vertex_count=None, n_total=None):
     if n_total != M.n:
         off = [f["id"] for f in feats if M.n <= int(f["surface_vertex"]) < n_total]
         issues.append("%d of %d features off the human part (props / 2nd copy): %s" % (len(off), len(feats), off))
+    odd = ["%d(%s)" % (f["id"], f.get("kind")) for f in feats if f.get("kind") not in ("end", "junction")]
+    if odd:
+        issues.append("feature nodes neither end nor junction: %s" % ", ".join(odd))
     seen = {}
     for f, v in zip(feats, svs):
         seen.setdefault(v, []).append(f["id"])

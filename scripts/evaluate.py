@@ -6,6 +6,8 @@ Run from the repository root (the data are read in place from ../shared/data, ne
     PYTHONPATH=build/python /usr/bin/python3 scripts/evaluate.py --quick
     PYTHONPATH=build/python /usr/bin/python3 scripts/evaluate.py --out-md /tmp/eval.md --out-json /tmp/eval.json
     PYTHONPATH=build/python /usr/bin/python3 scripts/evaluate.py --self-check
+    ... --rho 0.15          # sensitivity of "evaluable"/recall to the landmark radius (default 0.1)
+    ... --categories dense  # the BCICP FAUST / TOSCA non-isometric rows
 
 Pairs
 -----
@@ -311,12 +313,14 @@ class Runner:
             row["oriented"] = [src.get("oriented"), tgt.get("oriented")]
             row["n_features"] = [len(src["feature_nodes"]), len(tgt["feature_nodes"])]
             human_n = S.n if job.composite else None
-            ev = E.evaluate(gt, res["matches"], src["feature_nodes"], tgt["feature_nodes"], S, T, human_n=human_n)
+            ev = E.evaluate(gt, res["matches"], src["feature_nodes"], tgt["feature_nodes"], S, T, human_n=human_n,
+                            rho=self.args.rho, tau=self.args.tau)
             if job.composite == "two":
                 # the second copy is the same human: score its matches with the shifted ids (JSON only)
                 shifted = [dict(f, surface_vertex=int(f["surface_vertex"]) - S.n)
                            if S.n <= int(f["surface_vertex"]) < 2 * S.n else f for f in src["feature_nodes"]]
-                ev2 = E.evaluate(gt, res["matches"], shifted, tgt["feature_nodes"], S, T, human_n=None)
+                ev2 = E.evaluate(gt, res["matches"], shifted, tgt["feature_nodes"], S, T, human_n=None,
+                                 rho=self.args.rho, tau=self.args.tau)
                 row["either_copy"] = {k: ev2[k] for k in ("evaluable", "correct_strict", "correct_flip",
                                                           "precision_strict", "precision_flip")}
             row.update(ev)
@@ -340,7 +344,7 @@ class Runner:
             ck = (key, mode, lm)
             nm = lambda k: names[k] if names and k < len(names) else "lm%d" % k  # noqa: E731
             if ck not in self.coverage and gt.form != "dense":
-                near, never = E.landmark_coverage(names, L, feats, M)
+                near, never = E.landmark_coverage(names, L, feats, M, rho=self.args.rho)
                 self.coverage[ck] = {"near": [nm(k) for k in near], "total": len(L), "never": [nm(k) for k in never],
                                      "scheme": tuple(names) if names else (lm,)}
             if (key, mode) not in self.sanity:
@@ -533,7 +537,7 @@ def failures_section(rows):
 
 
 def diagnostics_section(runner):
-    out = ["Landmarks within 0.1·sqrt(A) of some feature node's surface vertex (only these can count "
+    out = ["Landmarks within rho·sqrt(A) of some feature node's surface vertex (only these can count "
            "for recall or make a landmark-GT match evaluable); modes merged when equal:", ""]
     groups = {}
     for (key, mode, lm), c in runner.coverage.items():
@@ -570,11 +574,11 @@ def render(rows, runner, modes, args, runtime, selfcheck=None):
     summary = summarize(rows, modes)
     md = ["# symcorr evaluation", ""]
     md.append("Data `%s`, modes %s, orientation test %s%s, %s. Runtime %.1f s. Protocol: scripts/evaluate.py docstring "
-              "(correct ⇔ geodesic error ≤ 0.25·sqrt(A_target); landmark of a feature ⇔ within 0.1·sqrt(A_source)). "
+              "(correct ⇔ geodesic error ≤ %.2f·sqrt(A_target); landmark of a feature ⇔ within %.2f·sqrt(A_source)). "
               "`+` = pair added by the harness (not in pairs.tsv). R = recall (per landmark)." % (
                   args.data, ", ".join(modes), "off" if args.no_orientation else "on",
                   (", disabled: " + ",".join(args.disable)) if args.disable else "",
-                  datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), runtime))
+                  datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), runtime, args.tau, args.rho))
     md += ["", "## Per pair", ""] + per_pair_table(rows)
     ct = composite_table(rows)
     if ct:
@@ -718,6 +722,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="wolf0-1, cat0-1, shrec 1-2, 381-382, one composite")
     ap.add_argument("--self-check", action="store_true", help="only the ground-truth self-check (identity etc.)")
     ap.add_argument("--no-orientation", action="store_true", help="match with the orientation test off")
+    ap.add_argument("--rho", type=float, default=E.RHO, help="landmark radius, × sqrt(area) (default 0.1)")
+    ap.add_argument("--tau", type=float, default=E.TAU, help="correctness radius, × sqrt(area) (default 0.25)")
     ap.add_argument("--disable", default="", help="comma-separated pruning tests to switch off")
     ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
     ap.add_argument("--keep-composites", metavar="DIR", help="keep the composite meshes in DIR (outside the repo)")
@@ -772,7 +778,7 @@ def main(argv=None):
         if args.out_json:
             doc = {"format": "symcorr.evaluate/1", "data": args.data, "modes": modes,
                    "orientation": not args.no_orientation, "disable": args.disable,
-                   "rho": E.RHO, "tau": E.TAU, "runtime_s": runtime, "pairs": rows, "summary": summary,
+                   "rho": args.rho, "tau": args.tau, "runtime_s": runtime, "pairs": rows, "summary": summary,
                    "prepare": [dict({k: v for k, v in p.items() if k != "shape"}, mesh=k[0], mode=k[1])
                                for k, p in runner.prepared.items()],
                    "composites": {k: v[2] for k, v in runner.composites.items()},

@@ -59,6 +59,14 @@ void bind_match(py::module_& m) {
                                return v;
                              })
       .def_property_readonly("weak_connecters", [](const PreparedShape& s) { return s.structure.weak_connecters; })
+      .def_property_readonly("core_paths", [](const PreparedShape& s) { return s.structure.core_paths; },
+                             "symmetry axes / core paths as skeleton node sequences")
+      .def_property_readonly("core_nodes", [](const PreparedShape& s) { return s.structure.core_nodes; })
+      .def_property_readonly("node_symmetry_score", [](const PreparedShape& s) { return s.symmetry.node_score; },
+                             "#N junction-span votes per skeleton node")
+      .def_property_readonly("symmetry_groups", [](const PreparedShape& s) { return s.symmetry.groups; })
+      .def_property_readonly("sub_skeleton", [](const PreparedShape& s) { return s.structure.part; },
+                             "#N sub-skeleton id per node after breaking weak connecters")
       .def_property_readonly("messages", [](const PreparedShape& s) { return s.messages; })
       .def_property_readonly("timings_ms", [](const PreparedShape& s) {
         py::dict d;

@@ -1,0 +1,104 @@
+#!/usr/bin/env python3
+"""Figures of the correspondence engine, rendered from generated shapes.
+
+usage: PYTHONPATH=build/python python3 docs/engine_figures.py DEMO_DIR OUT_DIR
+DEMO_DIR holds quadruped.obj and humanoid.obj from `symcorr demo --out DEMO_DIR`.
+Writes OUT_DIR/symmetry_humanoid.png, symmetry_quadruped.png and match_humanoid.png.
+"""
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+import symcorr  # noqa: E402
+
+
+def draw_skeleton(ax, sk, color_values=None, offset=(0, 0, 0), cmap="viridis"):
+    P = np.asarray(sk.positions) + np.asarray(offset)
+    for a, b in np.asarray(sk.edges):
+        ax.plot(P[[a, b], 0], P[[a, b], 2], c="0.3", lw=1)
+    if color_values is not None:
+        sc = ax.scatter(P[:, 0], P[:, 2], c=color_values, s=8, cmap=cmap, zorder=3)
+        return P, sc
+    return P, None
+
+
+def mesh_points(ax, V, offset=(0, 0, 0)):
+    V = V + np.asarray(offset)
+    sub = np.random.default_rng(0).choice(len(V), size=min(len(V), 5000), replace=False)
+    ax.scatter(V[sub, 0], V[sub, 2], s=0.2, c="0.85", zorder=0)
+
+
+def symmetry_figure(path, out, title):
+    V, F = symcorr.read_mesh(path)
+    S = symcorr.prepare((V, F), name=title)
+    sk = S.skeleton
+    fig, ax = plt.subplots(figsize=(6, 6), dpi=110)
+    mesh_points(ax, V)
+    P, sc = draw_skeleton(ax, sk, np.asarray(S.node_symmetry_score))
+    for path_nodes in S.core_paths:
+        ax.plot(P[path_nodes, 0], P[path_nodes, 2], c="red", lw=3, label="core path (symmetry axis)")
+    feats = np.asarray(S.feature_nodes)
+    for a, b in S.symmetry_pairs:
+        pa, pb = P[feats[a]], P[feats[b]]
+        ax.plot([pa[0], pb[0]], [pa[2], pb[2]], "--", c="tab:orange", lw=1.5, label="symmetry pair")
+    for g in S.symmetry_groups:
+        ax.scatter(P[g, 0], P[g, 2], s=60, facecolors="none", edgecolors="tab:purple", label="group similarity")
+    h, labels = ax.get_legend_handles_labels()
+    uniq = dict(zip(labels, h))
+    ax.legend(uniq.values(), uniq.keys(), loc="lower right", fontsize=8)
+    fig.colorbar(sc, ax=ax, shrink=0.6, label="junction-span votes")
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title(f"{title}: {len(S.core_paths)} axis, {len(S.symmetry_pairs)} pairs, "
+                 f"{len(S.symmetry_groups)} groups (front view, x-z)", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def match_figure(path, out):
+    V, F = symcorr.read_mesh(path)
+    # Target: the same shape with the arms lowered would be nicer; here the mirrored copy
+    # shifted sideways, so that a left/right flip would show as crossing links.
+    V2 = V.copy()
+    V2[:, 0] = -V2[:, 0]
+    F2 = F[:, [0, 2, 1]]
+    A = symcorr.prepare((V, F), name="source")
+    B = symcorr.prepare((V2, F2), name="target (mirrored copy)")
+    r = symcorr.match(A, B)
+    off = np.array([2.2, 0, 0])
+    fig, ax = plt.subplots(figsize=(8, 5), dpi=110)
+    mesh_points(ax, V)
+    mesh_points(ax, V2, off)
+    draw_skeleton(ax, A.skeleton)
+    draw_skeleton(ax, B.skeleton, offset=off)
+    sa, sb = np.asarray(A.surface_vertices), np.asarray(B.surface_vertices)
+    cmap = plt.get_cmap("tab10")
+    for i, (s, t) in enumerate(r["match_pairs"]):
+        p, q = V[sa[s]], V2[sb[t]] + off
+        ax.plot([p[0], q[0]], [p[2], q[2]], c=cmap(i % 10), lw=1.5)
+        ax.scatter([p[0], q[0]], [p[2], q[2]], color=cmap(i % 10), s=25, zorder=4)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title(f"{len(r['matches'])} matches (thesis mode, orientation test on): links join "
+                 "each source feature to its target", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
+def main():
+    demo, out = sys.argv[1], sys.argv[2]
+    os.makedirs(out, exist_ok=True)
+    symmetry_figure(os.path.join(demo, "humanoid.obj"), os.path.join(out, "symmetry_humanoid.png"), "humanoid")
+    symmetry_figure(os.path.join(demo, "quadruped.obj"), os.path.join(out, "symmetry_quadruped.png"), "quadruped")
+    match_figure(os.path.join(demo, "humanoid.obj"), os.path.join(out, "match_humanoid.png"))
+
+
+if __name__ == "__main__":
+    main()
