@@ -486,6 +486,26 @@ def feature_sanity(feats, M, vertex_count=None, n_total=None):
     return issues
 
 
+def landmark_chirality(V, L, names):
+    """(scheme, sign of (right - left) · (up × forward)) from the landmarks of the human (36) or
+    quadruped (21) scheme; None for other schemes. Equal signs on every mesh of a
+    scheme mean consistent left/right labels and no mirrored mesh (else strict precision would be
+    unreachable)."""
+    if not names:
+        return None
+    P = V[np.asarray(L, dtype=np.int64)]
+    if len(P) == 36 and "toe in right leg" in names[0]:
+        lat, up, fwd = P[17] - P[18], P[33] - P[10], P[29] - P[24]  # shoulders R-L, head-crotch, nose-back of head
+        scheme = "human-36"
+    elif len(P) == 21 and "tip of head" in names[0]:
+        lat, up, fwd = P[10] - P[4], P[12] - P[14], P[0] - P[13]  # front legs R-L, back-belly, mouth-tail
+        scheme = "quadruped-21"
+    else:
+        return None
+    t = float(lat @ np.cross(up, fwd))
+    return scheme, int(np.sign(t))
+
+
 # --------------------------------------------------------------------------- composites
 
 def _unit(v):

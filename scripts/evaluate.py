@@ -235,6 +235,7 @@ class Runner:
         self.composites = {}  # key -> (V, F, info, path)
         self.coverage = {}  # (key, mode, lmfile) -> (near, never)
         self.sanity = {}  # (key, mode) -> [issues]
+        self.chirality = {}  # (key, landmark file) -> (landmark handedness sign, orientation sign)
 
     # -- meshes
     def mesh(self, key):
@@ -347,6 +348,9 @@ class Runner:
                 near, never = E.landmark_coverage(names, L, feats, M, rho=self.args.rho)
                 self.coverage[ck] = {"near": [nm(k) for k in near], "total": len(L), "never": [nm(k) for k in never],
                                      "scheme": tuple(names) if names else (lm,)}
+            if (key, lm) not in self.chirality:
+                self.chirality[(key, lm)] = (E.landmark_chirality(M.V, L, names),
+                                             int(np.sign(E.signed_volume(M.V, M.F))))
             if (key, mode) not in self.sanity:
                 self.sanity[(key, mode)] = E.feature_sanity(feats, M, vertex_count=vc, n_total=ntot)
 
@@ -558,6 +562,15 @@ def diagnostics_section(runner):
         never = [n for n in scheme if n not in sc["ever"]]
         out.append("- %d-landmark scheme (%d meshes): %d never near: %s" % (
             len(scheme), len(sc["meshes"]), len(never), ", ".join(E.short_name(n) for n in never) or "-"))
+    out += ["", "Landmark chirality: sign of (R−L)·(up×forward) from the landmarks (shoulders / front legs, "
+            "head–crotch / back–belly, nose–back of head / mouth–tail) and the sign of the mesh's volume. One "
+            "value per scheme on all meshes ⇒ left/right labels consistent, no mirrored mesh:", ""]
+    by = {}
+    for (key, lm), (c, o) in runner.chirality.items():
+        if c is not None and not key.startswith("composite-"):
+            by.setdefault((c[0], c[1], o), []).append(mesh_label(key))
+    for (sc, c, o), ms in sorted(by.items()):
+        out.append("- %s: chirality %+d, volume %+d: %s" % (sc, c, o, ", ".join(sorted(set(ms)))))
     merged = {}
     for (key, mode), v in runner.sanity.items():
         if v:
@@ -784,7 +797,9 @@ def main(argv=None):
                    "composites": {k: v[2] for k, v in runner.composites.items()},
                    "landmark_coverage": [dict({a: b for a, b in c.items() if a != "scheme"}, mesh=k[0],
                                               mode=k[1], landmarks=k[2]) for k, c in runner.coverage.items()],
-                   "feature_sanity": [{"mesh": k[0], "mode": k[1], "issues": v} for k, v in runner.sanity.items()]}
+                   "feature_sanity": [{"mesh": k[0], "mode": k[1], "issues": v} for k, v in runner.sanity.items()],
+                   "landmark_chirality": [{"mesh": k[0], "landmarks": k[1], "scheme_chirality": v[0], "orientation": v[1]}
+                                          for k, v in runner.chirality.items()]}
             with open(args.out_json, "w") as fh:
                 json.dump(jsonable(doc), fh, indent=1)
         log("evaluate: done in %.1f s" % runtime)

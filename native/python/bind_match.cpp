@@ -87,10 +87,31 @@ void bind_match(py::module_& m) {
       py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "");
 
   m.def(
+      "icd",
+      [](const PreparedShape& P, const PreparedShape& Q, const std::vector<std::pair<int, int>>& pairs) {
+        for (const auto& [a, b] : pairs)
+          if (a < 0 || a >= P.n_features() || b < 0 || b >= Q.n_features())
+            throw InvalidInputError("feature id out of range in icd()");
+        return icd_normalized(*P.ic, *Q.ic, pairs);
+      },
+      py::arg("source"), py::arg("target"), py::arg("pairs"),
+      "Normalized intersection-configuration distance of a correspondence given as (source, target) feature pairs.");
+  m.def(
       "_match_prepared",
       [](const PreparedShape& P, const PreparedShape& Q, const std::string& mode, bool partial, bool orientation,
-         long long max_tree_nodes, const std::vector<std::string>& disable) {
-        const MatchOptions o = options_from(mode, partial, orientation, true, true, max_tree_nodes, disable);
+         long long max_tree_nodes, const std::vector<std::string>& disable, const py::dict& tolerances) {
+        MatchOptions o = options_from(mode, partial, orientation, true, true, max_tree_nodes, disable);
+        for (const auto& [k, v] : tolerances) {
+          const std::string key = py::str(k);
+          const double x = v.cast<double>();
+          if (key == "centricity") o.search.centricity_tolerance = x;
+          else if (key == "trunk_distance") o.search.trunk_tolerance = x;
+          else if (key == "path_length") o.search.path_length_tolerance = x;
+          else if (key == "path_radius") o.search.path_radius_tolerance = x;
+          else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
+          else if (key == "orientation_confidence") o.search.orientation_confidence = x;
+          else throw InvalidInputError("unknown tolerance '" + key + "'");
+        }
         std::string text;
         {
           py::gil_scoped_release release;
@@ -101,7 +122,7 @@ void bind_match(py::module_& m) {
       },
       py::arg("source"), py::arg("target"), py::arg("mode") = "thesis", py::arg("partial") = true,
       py::arg("orientation") = true, py::arg("max_tree_nodes") = 300000,
-      py::arg("disable") = std::vector<std::string>{});
+      py::arg("disable") = std::vector<std::string>{}, py::arg("tolerances") = py::dict());
 }
 
 }  // namespace symcorr::python

@@ -20,6 +20,7 @@ from ._native import (  # noqa: F401
     SolverError,
     TopologyError,
     extract_skeleton,
+    icd,
     read_mesh,
     read_skeleton,
     skeleton_distances,
@@ -52,18 +53,21 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name)
 
 
-def match(source, target, mode="thesis", partial=True, orientation=True, max_tree_nodes=300000, disable=()):
+def match(source, target, mode="thesis", partial=True, orientation=True, max_tree_nodes=300000, disable=(),
+          tolerances=None):
     """Match two shapes; each is a PreparedShape, a (vertices, faces) pair or a file path.
 
     Returns the result as a dict with the fields of the ``symcorr.match/1`` JSON format;
     ``matches`` also comes as numpy arrays under ``match_pairs`` (#M×2 feature ids) and
-    ``match_scores``.
+    ``match_scores``. ``tolerances`` overrides pruning thresholds by name: centricity,
+    trunk_distance, path_length, path_radius, rotation_distortion, orientation_confidence.
     """
     if not isinstance(source, PreparedShape):
         source = prepare(source, mode=mode)
     if not isinstance(target, PreparedShape):
         target = prepare(target, mode=mode)
-    text = _native._match_prepared(source, target, mode, partial, orientation, max_tree_nodes, list(disable))
+    text = _native._match_prepared(source, target, mode, partial, orientation, max_tree_nodes, list(disable),
+                                   dict(tolerances or {}))
     result = _json.loads(text)
     m = result["matches"]
     result["match_pairs"] = _np.array([[x["source"], x["target"]] for x in m], dtype=int).reshape(-1, 2)

@@ -180,6 +180,10 @@ StructureInfo diagnose_structure(const Skeleton& s, const SymmetryInfo& sym, std
           used[best] = true;
           continue;
         }
+        // A dead-end extra branch (an ear, a thumb) is a shape difference, not a gluing:
+        // only links that lead on to another junction (glued onto another part) are cut.
+        const int far = L->from == big ? L->to : L->from;
+        if (deg[far] < 3) continue;
         mark_weak(s, st, L->from == big ? L->edges.front() : L->edges.back());
         glued = true;
       }

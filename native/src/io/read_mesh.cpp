@@ -100,6 +100,38 @@ bool supported(const std::string& ext) {
   return ext == "obj" || ext == "off" || ext == "ply" || ext == "stl";
 }
 
+// ASCII files: OpenMesh's parsers silently drop or misread non-finite numbers
+// ("nan", "inf"), which then shows up as a confusing index error. Find them first.
+void reject_nonfinite_tokens(const std::string& path, const std::string& ext) {
+  std::ifstream is(path, std::ios::binary);
+  std::string head(5, '\0');
+  is.read(&head[0], 5);
+  std::string lower = head;
+  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
+  if (ext == "stl" && lower != "solid") return;  // binary STL: values checked after parsing
+  is.clear();
+  is.seekg(0);
+  std::string line;
+  long long line_no = 0;
+  bool ply_binary = false;
+  while (std::getline(is, line)) {
+    ++line_no;
+    if (ext == "ply" && line.rfind("format binary", 0) == 0) ply_binary = true;
+    if (ext == "ply" && line.rfind("end_header", 0) == 0 && ply_binary) return;
+    if (line_no > 50000000) return;
+    std::istringstream ls(line);
+    std::string tok;
+    while (ls >> tok) {
+      std::string t = tok;
+      std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
+      if (!t.empty() && (t[0] == '+' || t[0] == '-')) t = t.substr(1);
+      if (t == "nan" || t == "inf" || t == "infinity" || t.rfind("nan(", 0) == 0)
+        throw InvalidInputError("'" + path + "' line " + std::to_string(line_no) + ": non-finite number '" + tok +
+                                "' (NaN or infinity in the mesh data)");
+    }
+  }
+}
+
 }  // namespace
 
 TriangleMesh read_mesh(const std::string& path) {
@@ -113,6 +145,7 @@ TriangleMesh read_mesh(const std::string& path) {
     if (probe.peek() == std::ifstream::traits_type::eof())
       throw InvalidInputError("cannot read '" + path + "': file is empty");
   }
+  reject_nonfinite_tokens(path, ext);
   RawImporter importer;
   OpenMesh::IO::Options opt;
   omerr().disable();

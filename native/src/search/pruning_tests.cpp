@@ -100,8 +100,11 @@ double rotation_distortion(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, b
   }
   const Eigen::Matrix3d A = Y * lu.inverse();
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();  // polar decomposition: rotation part
-  if (R.determinant() < 0) R = -R;  // global flip folded away, as in the thesis
+  // Polar decomposition A = R S: R = U Vᵀ is the closest orthogonal matrix. The thesis
+  // multiplies R by −1 when det R = −1 to ignore global flips; in 3-D −R is not the
+  // reflection, so we keep R itself (rotation or reflection): the MDS frames are only
+  // defined up to a reflection, and left/right is decided by the orientation test.
+  const Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
   ok = true;
   return (A - R).norm();
 }

@@ -104,14 +104,19 @@ TEST(ReadMeshErrorsTest, points_without_faces_are_rejected) {
   }
 }
 
-TEST(ReadMeshErrorsTest, nan_coordinate_is_rejected) {
-  const std::string p = write_temp("nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n");
-  try {
-    read_mesh(p);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    // Either the parser refuses the token or validation reports the non-finite value.
-    SUCCEED() << e.what();
+TEST(ReadMeshErrorsTest, nan_coordinate_is_rejected_with_its_line) {
+  const std::pair<std::string, std::string> files[] = {
+      {"nan.off", "OFF\n3 1 0\n0 0 0\nnan 0 0\n0 1 0\n3 0 1 2\n"},
+      {"nan.obj", "v 0 0 0\nv 1 -inf 0\nv 0 1 0\nf 1 2 3\n"},
+      {"nan.ply", "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+                  "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 NaN\n0 1 0\n3 0 1 2\n"}};
+  for (const auto& [name, text] : files) {
+    try {
+      read_mesh(write_temp(name, text));
+      FAIL() << name << ": expected InvalidInputError";
+    } catch (const InvalidInputError& e) {
+      EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << name << ": " << e.what();
+    }
   }
 }
 

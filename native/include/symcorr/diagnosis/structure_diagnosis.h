@@ -11,9 +11,10 @@
 ///   dominated by different core paths is a weak connecter; its end nodes are
 ///   critical connected nodes and become feature nodes.
 /// - **Unity adjusting**: for every symmetric pair (a, b) of junctions/ends,
-///   links at `a` with no counterpart at `b` (compared by length and radius)
-///   are glued-on parts: `a` is a gluing point and the first edge of each such
-///   link a weak connecter.
+///   links at `a` with no counterpart at `b` (compared by length) that lead on
+///   to another junction are glued-on parts: `a` is a gluing point and the
+///   first edge of each such link a weak connecter. Dead-end extra branches (an
+///   ear on one side only) are shape differences and stay connected.
 /// - **Genus reduction**: every cycle through a core node ("core loop") gets a
 ///   gluing point — the loop's feature node farthest from the core relative to
 ///   its breadth (distance / radius) — and its thinner loop edge becomes a weak connecter.

@@ -56,7 +56,7 @@ struct SearchOptions {
   double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
   double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
-  double rotation_distortion_tolerance = 1.0;///< ε_RD; default 1.0
+  double rotation_distortion_tolerance = 1.5;///< ε_RD; default 1.5
   double orientation_confidence = 0.25;      ///< |n·(g×g)| a triple needs to count in the orientation test; default 0.25
   std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true}};
                                              ///< per-test switch (index = PruneTest)
