@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Render a mesh with its skeleton (JSON) to a PNG with matplotlib (headless).
 
-usage: plot_skeleton.py MESH SKELETON.json OUT.png [--title T] [--landmarks FILE]
+usage: plot_skeleton.py MESH SKELETON.json OUT.png [--title T] [--views front,side,top]
 Nodes are coloured by kind: end = red, junction = blue, regular = grey.
 """
 import argparse

@@ -1,6 +1,6 @@
 // symcorr_bench: per-mesh timings of the foundation stages on ../shared/data.
 //
-// usage: symcorr_bench [--data DIR] [--filter SUBSTRING] [--markdown]
+// usage: symcorr_bench [--data DIR] [--filter SUBSTRING]   (prints a Markdown table)
 // Each mesh runs in a forked child so its peak memory (ru_maxrss) is its own.
 // Prints one table row per mesh: faces, proxy kind, time of each stage, peak MB.
 #include <sys/resource.h>
@@ -52,7 +52,9 @@ std::string measure(const std::string& path) {
                 mesh.n_faces(), res.components.empty() ? "-" : res.components[0].proxy.c_str(),
                 res.skeleton.n_nodes(), ends, t.get("read"), res.timings.get("validate"), res.timings.get("proxy"),
                 res.timings.get("decimate"), res.timings.get("contract"),
-                res.timings.get("map_vertices") + res.timings.get("cleanup") + res.timings.get("join"), skel_ms,
+                res.timings.get("map_vertices") + res.timings.get("cleanup") + res.timings.get("join") +
+                    res.timings.get("refine_map"),
+                skel_ms,
                 factor_ms, solve_ms);
   return buf;
 }
@@ -83,7 +85,7 @@ int main(int argc, char** argv) {
   }
   std::sort(meshes.begin(), meshes.end());
   std::cout << "| mesh | faces | proxy | nodes | ends | read ms | validate | proxy | decimate | contract | "
-               "map+clean+join | **skeleton ms** | heat factor ms | heat solve ms | peak MB |\n"
+               "map+clean+join+refine | **skeleton ms** | heat factor ms | heat solve ms | peak MB |\n"
             << "|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   int failures = 0;
   for (const std::string& path : meshes) {

@@ -111,6 +111,16 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     is_feature[broadest] = true;
     S.messages.push_back("the skeleton has no junction and no end: its broadest node is used as feature node");
   }
+  // Kinds of the sub-skeletons: degrees without the weak connecters, so that a prop
+  // joined to a hand tip leaves the hand an end (and the prop's tip too).
+  std::vector<int> part_degree(N, 0);
+  for (int e = 0; e < sk.n_edges(); ++e)
+    if (!S.structure.weak_edge[e]) {
+      ++part_degree[sk.edges[e][0]];
+      ++part_degree[sk.edges[e][1]];
+    }
+  for (int i = 0; i < N; ++i)
+    if (part_degree[i] != 2) is_feature[i] = true;
   // The IC table grows like m^4: keep at most kMaxFeatures feature nodes, dropping
   // the ends with the shortest terminal links first (noise spurs of a detailed skeleton).
   constexpr int kMaxFeatures = 60;
@@ -137,11 +147,14 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
                            " most significant");
     }
   }
+  auto part_kind = [&](int i) {
+    return part_degree[i] <= 1 ? NodeKind::End : (part_degree[i] == 2 ? NodeKind::Regular : NodeKind::Junction);
+  };
   S.feature_of_node.assign(N, -1);
   for (int i = 0; i < N; ++i)
     if (is_feature[i]) {
       S.feature_of_node[i] = static_cast<int>(S.features.size());
-      S.features.push_back({i, sk.kind[i], feature_surface_vertex(sk, mesh, i)});
+      S.features.push_back({i, part_kind(i), feature_surface_vertex(sk, mesh, i)});
     }
   t_diag.stop();
   const int F = S.n_features();

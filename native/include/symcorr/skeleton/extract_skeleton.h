@@ -63,8 +63,8 @@ struct SkeletonResult {
 
 /// \brief Extract the curve skeleton of `mesh`.
 /// \throw InvalidInputError when the mesh is unusable (see `validate_mesh`).
-/// \throw TopologyError when no component could be turned into a closed proxy.
-/// \throw SolverError when the contraction fails on every proxy.
+/// \throw TopologyError when no component could be skeletonized (no closed proxy could be
+/// built, or the contraction failed on every proxy; the message carries the first failure).
 SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions& options = {});
 
 }  // namespace symcorr
