@@ -1,6 +1,8 @@
 // Tests of the procedural test shapes (symcorr/shapes/procedural.h).
 #include <gtest/gtest.h>
 
+#include "topology_helpers.h"
+
 #include <Eigen/Geometry>
 #include <cmath>
 #include <functional>
@@ -19,27 +21,8 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-struct Topo {
-  int n_boundary = 0;     // edges used by one face
-  int n_nonmanifold = 0;  // edges used by >= 3 faces
-  int n_components = 0;
-  int euler = 0;          // V(referenced) - E + F
-};
-
-Topo topo(const TriangleMesh& m) {
-  Topo t;
-  const auto eu = edge_uses(m);
-  for (const auto& e : eu) {
-    if (e.faces == 1) ++t.n_boundary;
-    if (e.faces >= 3) ++t.n_nonmanifold;
-  }
-  const FaceComponents c = face_components(m);
-  t.n_components = c.count;
-  int nv = 0;
-  for (int v : c.vertex_component) nv += v >= 0 ? 1 : 0;
-  t.euler = nv - static_cast<int>(eu.size()) + m.n_faces();
-  return t;
-}
+using symcorr::test::Topo;
+using symcorr::test::topo;
 
 /// Closed, edge-manifold, single component, outward, given Euler characteristic.
 void expect_closed_shape(const TriangleMesh& m, int euler, const std::string& name) {
