@@ -285,41 +285,51 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     if (S.orientation_flipped) S.messages.push_back("mesh faces point inwards: orientation flipped");
     const Eigen::MatrixX3d normals = heat.face_normals();
     const Eigen::VectorXd areas = face_areas(mesh);
-    std::vector<std::vector<int>> faces_of(F);
-    std::vector<int> feat_at_vertex(mesh.n_vertices(), -1);
-    for (int f = 0; f < F; ++f) feat_at_vertex[sources[f]] = f;
+    // Handedness of triples of END features, evaluated at the triple's geodesic centre
+    // x* = argmin_x d_a(x) + d_b(x) + d_c(x): an intrinsic point where the three distance
+    // gradients spread out. h = n·(g_a×g_b + g_b×g_c + g_c×g_a), with g the unit gradients
+    // at x*. Junction surface vertices are not corresponding points (front or back of the
+    // torso), so triples with a junction are left at 0 (not used by the test).
+    std::vector<std::vector<int>> faces_at(mesh.n_vertices());
     for (int fi = 0; fi < mesh.n_faces(); ++fi)
-      for (int k = 0; k < 3; ++k) {
-        const int v = mesh.F(fi, k);
-        if (feat_at_vertex[v] >= 0)
-          for (int f = 0; f < F; ++f)
-            if (sources[f] == v) faces_of[f].push_back(fi);
-      }
-    std::vector<Eigen::Vector3d> n_at(F, Eigen::Vector3d::Zero());
-    for (int f = 0; f < F; ++f) {
-      for (int fi : faces_of[f]) n_at[f] += areas[fi] * normals.row(fi).transpose();
-      if (n_at[f].norm() > 0) n_at[f].normalize();
-      if (S.orientation_flipped) n_at[f] = -n_at[f];
-    }
-    // grad[a][b]: unit gradient of d_b at feature a.
-    std::vector<Eigen::Vector3d> grad(static_cast<size_t>(F) * F, Eigen::Vector3d::Zero());
-    for (int b = 0; b < F; ++b) {
-      const Eigen::MatrixX3d gb = heat.face_gradients(D.col(b));
-      for (int a = 0; a < F; ++a) {
-        Eigen::Vector3d g = Eigen::Vector3d::Zero();
-        for (int fi : faces_of[a]) g += areas[fi] * gb.row(fi).transpose();
-        if (g.allFinite() && g.norm() > 0) g.normalize();
-        else g.setZero();
-        grad[static_cast<size_t>(a) * F + b] = g;
-      }
-    }
+      for (int k = 0; k < 3; ++k) faces_at[mesh.F(fi, k)].push_back(fi);
+    std::vector<int> ends;
+    for (int f = 0; f < F; ++f)
+      if (S.features[f].kind == NodeKind::End) ends.push_back(f);
+    std::vector<Eigen::MatrixX3d> grads(F);
+    for (int f : ends) grads[f] = heat.face_gradients(D.col(f));
+    auto unit_at = [&](const Eigen::MatrixX3d& g, int v) {
+      Eigen::Vector3d s = Eigen::Vector3d::Zero();
+      for (int fi : faces_at[v]) s += areas[fi] * g.row(fi).transpose();
+      if (!s.allFinite() || s.norm() <= 0) return Eigen::Vector3d(Eigen::Vector3d::Zero());
+      return Eigen::Vector3d(s.normalized());
+    };
     S.handedness.assign(static_cast<size_t>(F) * F * F, 0.0);
-    for (int a = 0; a < F; ++a)
-      for (int b = 0; b < F; ++b)
-        for (int c = 0; c < F; ++c) {
-          if (a == b || a == c || b == c) continue;
-          const double h = n_at[a].dot(grad[static_cast<size_t>(a) * F + b].cross(grad[static_cast<size_t>(a) * F + c]));
-          S.handedness[(static_cast<size_t>(a) * F + b) * F + c] = std::isfinite(h) ? h : 0.0;
+    auto put = [&](int x, int y, int z, double h) { S.handedness[(static_cast<size_t>(x) * F + y) * F + z] = h; };
+    for (size_t i = 0; i < ends.size(); ++i)
+      for (size_t j = i + 1; j < ends.size(); ++j)
+        for (size_t k = j + 1; k < ends.size(); ++k) {
+          const int fa = ends[i], fb = ends[j], fc = ends[k];
+          Eigen::Index x = 0;
+          const Eigen::VectorXd sum = D.col(fa) + D.col(fb) + D.col(fc);
+          if (!sum.allFinite()) continue;  // a point in another component
+          sum.minCoeff(&x);
+          Eigen::Vector3d n = Eigen::Vector3d::Zero();
+          for (int fi : faces_at[x]) n += areas[fi] * normals.row(fi).transpose();
+          if (n.norm() <= 0) continue;
+          n.normalize();
+          if (S.orientation_flipped) n = -n;
+          const Eigen::Vector3d ga = unit_at(grads[fa], static_cast<int>(x)), gb = unit_at(grads[fb], static_cast<int>(x)),
+                                gc = unit_at(grads[fc], static_cast<int>(x));
+          double h = n.dot(ga.cross(gb) + gb.cross(gc) + gc.cross(ga));
+          if (!std::isfinite(h)) h = 0.0;
+          // Even permutations keep the sign, odd ones flip it.
+          put(fa, fb, fc, h);
+          put(fb, fc, fa, h);
+          put(fc, fa, fb, h);
+          put(fb, fa, fc, -h);
+          put(fa, fc, fb, -h);
+          put(fc, fb, fa, -h);
         }
   }
   report_progress(opt.progress, "prepare", 1.0);

@@ -143,21 +143,18 @@ bool test_spatial(const SearchContext& c, int p, int q) {
 
 bool test_orientation(const SearchContext& c, int p, int q) {
   if (!c.P.oriented || !c.Q.oriented || c.matched.size() < 2) return true;
+  if (c.P.features[p].kind != NodeKind::End || c.Q.features[q].kind != NodeKind::End) return true;
   int agree = 0, disagree = 0;
-  const int k = static_cast<int>(c.matched.size());
   const double conf = c.opt.orientation_confidence;
-  for (int i = std::max(0, k - 5); i < k; ++i)
+  const int k = static_cast<int>(c.matched.size());
+  for (int i = 0; i < k; ++i)
     for (int j = i + 1; j < k; ++j) {
       const auto [pi, qi] = c.matched[i];
       const auto [pj, qj] = c.matched[j];
-      // Triple evaluated at each of its three corners.
-      const double hp[3] = {c.P.hand(p, pi, pj), c.P.hand(pi, pj, p), c.P.hand(pj, p, pi)};
-      const double hq[3] = {c.Q.hand(q, qi, qj), c.Q.hand(qi, qj, q), c.Q.hand(qj, q, qi)};
-      for (int t = 0; t < 3; ++t) {
-        if (std::abs(hp[t]) < conf || std::abs(hq[t]) < conf) continue;
-        if ((hp[t] > 0) == (hq[t] > 0)) ++agree;
-        else ++disagree;
-      }
+      const double hp = c.P.hand(p, pi, pj), hq = c.Q.hand(q, qi, qj);
+      if (std::abs(hp) < conf || std::abs(hq) < conf) continue;  // junctions give 0
+      if ((hp > 0) == (hq > 0)) ++agree;
+      else ++disagree;
     }
   return disagree <= agree;
 }

@@ -59,7 +59,7 @@ struct PreparedShape {
   Eigen::MatrixXd path_radius;               ///< #F×#F mean radius along that path / mean radius of the part
   std::vector<int> part;                     ///< #F sub-skeleton of each feature
   std::shared_ptr<IntersectionConfiguration> ic;  ///< fuzzy-geodesic table over the features' surface vertices
-  std::vector<double> handedness;            ///< #F³ n_a·(∇d_b × ∇d_c) at feature a (unit vectors), see orientation test
+  std::vector<double> handedness;            ///< #F³ handedness of end-feature triples at their geodesic centre (0 otherwise)
   bool oriented = true;                      ///< false when the surface orientation could not be made consistent
   bool orientation_flipped = false;          ///< the mesh was inward-facing; handedness was negated
   std::vector<std::string> messages;         ///< notes (repairs, orientation, ...)
