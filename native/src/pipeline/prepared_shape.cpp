@@ -198,6 +198,8 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   S.centricity.resize(F);
   S.trunk.resize(F);
   S.part.resize(F);
+  S.part_share.resize(F);
+  const double longest_part = *std::max_element(part_len.begin(), part_len.end());
   S.partner.assign(F, -1);
   S.symmetry_core.assign(F, -1);
   S.group.assign(F, -1);
@@ -207,6 +209,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     const int v = S.features[f].node;
     const int p = S.structure.part[v];
     S.part[f] = p;
+    S.part_share[f] = longest_part > 0 ? part_len[p] / longest_part : 1.0;
     S.centricity[f] = part_max[p] > 0 ? cent[v] / part_max[p] : 0.0;
     const int core = S.structure.core_of[v];
     S.trunk[f] = (core >= 0 && td_max[core] > 0 && std::isfinite(S.structure.trunk_distance[v]))

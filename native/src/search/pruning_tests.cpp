@@ -11,8 +11,12 @@ double relative_difference(double a, double b) {
 }
 
 bool test_kind(const SearchContext& c, int p, int q) {
-  return c.P.features[p].kind == c.Q.features[q].kind ||
-         (c.P.features[p].kind != NodeKind::End && c.Q.features[q].kind != NodeKind::End);
+  const bool kinds = c.P.features[p].kind == c.Q.features[q].kind ||
+                     (c.P.features[p].kind != NodeKind::End && c.Q.features[q].kind != NodeKind::End);
+  if (!kinds) return false;
+  // Sub-skeletons must have a comparable share of their skeleton's length: a prop cut off
+  // by a weak connecter (a small share) does not match a limb of a one-piece figure.
+  return relative_difference(c.P.part_share[p], c.Q.part_share[q]) <= c.opt.part_share_tolerance;
 }
 
 bool test_centricity(const SearchContext& c, int p, int q) {

@@ -58,6 +58,7 @@ struct PreparedShape {
   Eigen::MatrixXd path_length;               ///< #F×#F skeleton distance without weak connecters / part length (inf across parts)
   Eigen::MatrixXd path_radius;               ///< #F×#F mean radius along that path / mean radius of the part
   std::vector<int> part;                     ///< #F sub-skeleton of each feature
+  std::vector<double> part_share;            ///< #F skeleton length of the feature's sub-skeleton / the longest one
   std::shared_ptr<IntersectionConfiguration> ic;  ///< fuzzy-geodesic table over the features' surface vertices
   std::vector<double> handedness;            ///< #F³ handedness of end-feature triples at their geodesic centre (0 otherwise)
   bool oriented = true;                      ///< false when the surface orientation could not be made consistent

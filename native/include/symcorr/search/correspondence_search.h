@@ -31,7 +31,7 @@ enum class MatchMode {
 
 /// The pruning tests, in the order they are applied.
 enum class PruneTest : int {
-  Kind = 0,          ///< junction ↔ junction, end ↔ end (option `match_kinds`)
+  Kind = 0,          ///< junction ↔ junction, end ↔ end (option `match_kinds`), comparable sub-skeleton shares
   Centricity,        ///< eq. 3.1
   TrunkDistance,     ///< eq. 3.2
   PathLength,        ///< eq. 3.3
@@ -52,6 +52,7 @@ struct SearchOptions {
   MatchMode mode = MatchMode::Thesis;        ///< method; default thesis
   bool partial = true;                       ///< allow matching a feature to nothing; default on
   bool match_kinds = true;                   ///< only junction↔junction and end↔end; default on
+  double part_share_tolerance = 0.5;         ///< kind test also compares the features' sub-skeleton length shares; default 0.5
   double centricity_tolerance = 0.25;        ///< ε_C of eq. 3.1; default 0.25
   double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
