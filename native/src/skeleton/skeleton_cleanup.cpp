@@ -23,6 +23,40 @@ struct WorkGraph {
     return x;
   }
   bool is_joint(int a, int b) const { return joint.count({std::min(a, b), std::max(a, b)}) > 0; }
+
+  // Walk from `start` through `first` along degree-2 nodes. `interior` gets the
+  // degree-2 nodes passed, `end` the first node of another degree; `ok` is false
+  // when the walk meets a joint edge.
+  struct Chain {
+    std::vector<int> interior;
+    int end = -1;
+    double length = 0.0;
+    bool ok = true;
+  };
+  Chain walk(int start, int first) const {
+    Chain c;
+    if (is_joint(start, first)) {
+      c.ok = false;
+      return c;
+    }
+    int prev = start, cur = first;
+    c.length = (pos[start] - pos[cur]).norm();
+    while (degree(cur) == 2) {
+      c.interior.push_back(cur);
+      int next = -1;
+      for (int x : adj[cur])
+        if (x != prev) next = x;
+      if (next < 0 || is_joint(cur, next)) {
+        c.ok = false;
+        break;
+      }
+      c.length += (pos[cur] - pos[next]).norm();
+      prev = cur;
+      cur = next;
+    }
+    c.end = cur;
+    return c;
+  }
   int degree(int v) const { return static_cast<int>(adj[v].size()); }
   // Merge b into a.
   void merge(int a, int b, bool move_position) {
@@ -122,25 +156,11 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
     std::vector<Spur> spurs;
     for (int s = 0; s < n; ++s) {
       if (!g.alive[s] || g.degree(s) != 1) continue;
-      Spur sp{0.0, -1, {s}};
-      int prev = s, cur = *g.adj[s].begin();
-      if (g.is_joint(prev, cur)) continue;
-      sp.length += (g.pos[prev] - g.pos[cur]).norm();
-      bool ok = true;
-      while (g.degree(cur) == 2) {
-        sp.nodes.push_back(cur);
-        int next = -1;
-        for (int x : g.adj[cur])
-          if (x != prev) next = x;
-        if (next < 0 || g.is_joint(cur, next)) {
-          ok = false;
-          break;
-        }
-        sp.length += (g.pos[cur] - g.pos[next]).norm();
-        prev = cur;
-        cur = next;
-      }
-      if (!ok || g.degree(cur) < 3) continue;  // a plain path or a joint: not a spur
+      const WorkGraph::Chain ch = g.walk(s, *g.adj[s].begin());
+      const int cur = ch.end;
+      if (!ch.ok || g.degree(cur) < 3) continue;  // a plain path or a joint: not a spur
+      Spur sp{ch.length, -1, {s}};
+      sp.nodes.insert(sp.nodes.end(), ch.interior.begin(), ch.interior.end());
       sp.junction = cur;
       double extent = 0.0;
       for (int x : sp.nodes)
@@ -177,26 +197,13 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
       for (int a = 0; a < n; ++a) {
         if (!g.alive[a] || g.degree(a) < 3) continue;
         for (int first : g.adj[a]) {
-          if (g.is_joint(a, first)) continue;
+          const WorkGraph::Chain ch = g.walk(a, first);
+          const int cur = ch.end;
+          if (!ch.ok || cur == a || g.degree(cur) < 3 || cur < a) continue;
           std::vector<int> path = {a};
-          int prev = a, cur = first;
-          double len = (g.pos[a] - g.pos[cur]).norm();
-          bool ok = true;
-          while (g.degree(cur) == 2) {
-            path.push_back(cur);
-            int next = -1;
-            for (int x : g.adj[cur])
-              if (x != prev) next = x;
-            if (next < 0 || g.is_joint(cur, next)) {
-              ok = false;
-              break;
-            }
-            len += (g.pos[cur] - g.pos[next]).norm();
-            prev = cur;
-            cur = next;
-          }
-          if (!ok || cur == a || g.degree(cur) < 3 || cur < a) continue;
+          path.insert(path.end(), ch.interior.begin(), ch.interior.end());
           path.push_back(cur);
+          const double len = ch.length;
           const double limit = o.junction_merge_factor * std::max(rad[a], rad[cur]);
           if (len < limit && len < best) {
             best = len;
