@@ -9,13 +9,10 @@ def test_import_symcorr_inside_blender():
     assert hasattr(symcorr, "extract_skeleton")
 
 
-def test_addon_finds_native_module_and_registers():
-    import symcorr_blender
-
-    module = symcorr_blender.native.load()
+def test_addon_finds_native_module(addon):
+    module = addon.native.load()
     assert module.__name__ == "symcorr"
-    symcorr_blender.register()
-    symcorr_blender.unregister()
+    assert addon.native.error_message() is None
 
 
 def test_skeleton_of_a_blender_mesh():

@@ -13,7 +13,7 @@ PACKAGES=(
   nlohmann-json3-dev libnanoflann-dev libspectra-dev
   libgtest-dev libgmock-dev
   python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
-  blender xvfb
+  blender xvfb python3-matplotlib libcgal-demo
 )
 
 if [ "${SYMCORR_SKIP_APT:-0}" != "1" ]; then

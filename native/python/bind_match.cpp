@@ -77,14 +77,22 @@ void bind_match(py::module_& m) {
   m.def(
       "_prepare",
       [](const py::object& V, const py::object& F, const std::string& mode, const Skeleton* skeleton,
-         bool symmetry, bool diagnosis, const std::string& name) {
+         bool symmetry, bool diagnosis, const std::string& name, const py::object& progress) {
         const TriangleMesh mesh = mesh_from_arrays(V, F);
         MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
+        if (!progress.is_none()) {
+          py::object cb = progress;
+          o.prepare.progress = [cb](const std::string& stage, double f) {
+            py::gil_scoped_acquire acquire;
+            cb(stage, f);
+          };
+        }
         py::gil_scoped_release release;
         return std::make_shared<PreparedShape>(prepare_shape(mesh, o.prepare, skeleton, name));
       },
       py::arg("vertices"), py::arg("faces"), py::arg("mode") = "thesis", py::arg("skeleton") = nullptr,
-      py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "");
+      py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",
+      py::arg("progress") = py::none());
 
   m.def(
       "icd",

@@ -49,13 +49,25 @@ void bind_skeleton(py::module_& m) {
           "vertex_node", [](const Skeleton& s) { return s.vertex_node; },
           [](Skeleton& s, const std::vector<int>& v) { s.vertex_node = v; }, "#V node of each mesh vertex")
       .def_property_readonly("node_component", [](const Skeleton& s) { return s.node_component; })
-      .def_property_readonly("joint_edges",
-                             [](const Skeleton& s) {
-                               std::vector<int> j;
-                               for (size_t e = 0; e < s.edge_is_joint.size(); ++e)
-                                 if (s.edge_is_joint[e]) j.push_back(static_cast<int>(e));
-                               return j;
-                             })
+      .def_property(
+          "joint_edges",
+          [](const Skeleton& s) {
+            std::vector<int> j;
+            for (size_t e = 0; e < s.edge_is_joint.size(); ++e)
+              if (s.edge_is_joint[e]) j.push_back(static_cast<int>(e));
+            return j;
+          },
+          [](Skeleton& s, const std::vector<int>& j) {
+            std::vector<bool> flag(s.edges.size(), false);
+            for (int e : j) {
+              if (e < 0 || e >= s.n_edges())
+                throw InvalidInputError("joint edge " + std::to_string(e) + " out of range (" +
+                                        std::to_string(s.n_edges()) + " edges)");
+              flag[e] = true;
+            }
+            s.edge_is_joint = flag;
+          },
+          "edge ids of joint edges (edges that join separate mesh components); set after `edges`")
       .def_property_readonly("n_nodes", &Skeleton::n_nodes)
       .def_property_readonly("n_edges", &Skeleton::n_edges)
       .def_property_readonly("n_loops", &skeleton_cycle_count)

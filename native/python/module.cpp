@@ -8,4 +8,5 @@ PYBIND11_MODULE(_native, m) {
   symcorr::python::bind_skeleton(m);
   symcorr::python::bind_geodesics(m);
   symcorr::python::bind_match(m);
+  symcorr::python::bind_shapes(m);
 }

@@ -21,6 +21,7 @@ from ._native import (  # noqa: F401
     TopologyError,
     extract_skeleton,
     icd,
+    make_shape,
     read_mesh,
     read_skeleton,
     skeleton_distances,
@@ -40,17 +41,18 @@ def skeleton_of_file(path, **options):
     return vertices, faces, skeleton, info
 
 
-def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, name=""):
+def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, name="", progress=None):
     """Per-shape preprocessing (skeleton, symmetry, structure, MDS, IC table), reusable across matches.
 
     ``mesh`` is a ``(vertices, faces)`` pair of arrays or a file path. Prepare with the
     same ``mode`` you match with: electors mode skips symmetry and diagnosis.
+    ``progress(stage, fraction)`` is called as the stages advance (skeleton stages, then "prepare").
     """
     if isinstance(mesh, str):
         name = name or mesh
         mesh = read_mesh(mesh)
     vertices, faces = mesh
-    return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name)
+    return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name, progress)
 
 
 def match(source, target, mode="thesis", partial=True, orientation=True, max_tree_nodes=300000, disable=(),

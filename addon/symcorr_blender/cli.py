@@ -1,0 +1,229 @@
+"""Headless entry point of the SymCorr add-on.
+
+    blender -b --factory-startup -P <addon>/symcorr_blender/cli.py -- match A B --out result.blend \
+        [--json result.json] [--render result.png] [--mode thesis|electors] [--no-orientation] [--no-partial]
+
+Works from the source tree (``addon/symcorr_blender/cli.py`` finds ``build/python``)
+and from an installed add-on (``lib/`` beside this file). Meshes (OBJ, OFF, PLY, STL)
+are read through the native reader, so vertex ids in the JSON are file vertex ids.
+Exit codes as the ``symcorr`` tool: 0 ok, 1 usage error, 2 bad input, 3 processing
+failure, 4 internal error.
+"""
+import argparse
+import os
+import sys
+import time
+import traceback
+
+USAGE_ERROR, BAD_INPUT, FAILURE, INTERNAL = 1, 2, 3, 4
+
+
+def _import_addon():
+    here = os.path.dirname(os.path.abspath(__file__))
+    parent = os.path.dirname(here)
+    if parent not in sys.path:
+        sys.path.insert(0, parent)
+    import importlib
+
+    return importlib.import_module(os.path.basename(here))
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message):
+        self.print_usage(sys.stderr)
+        print(f"symcorr-blender: error: {message}", file=sys.stderr)
+        raise SystemExit(USAGE_ERROR)
+
+
+def parse(argv):
+    p = _Parser(prog="blender -b -P cli.py --", description="SymCorr in headless Blender.")
+    sub = p.add_subparsers(dest="command", required=True)
+    m = sub.add_parser("match", help="match two mesh files, draw the links, save a .blend")
+    m.add_argument("source")
+    m.add_argument("target")
+    m.add_argument("--out", required=True, help="output .blend")
+    m.add_argument("--json", help="write the result (symcorr.match/1 JSON)")
+    m.add_argument("--render", help="render a PNG (Workbench)")
+    m.add_argument("--mode", choices=["thesis", "electors"], default="thesis")
+    m.add_argument("--no-orientation", action="store_true", help="switch the orientation test off")
+    m.add_argument("--no-partial", action="store_true", help="every feature node must be matched")
+    m.add_argument("--source-skeleton", help="skeleton JSON of the source (default: extracted)")
+    m.add_argument("--target-skeleton", help="skeleton JSON of the target (default: extracted)")
+    m.add_argument("--up", choices=["x", "y", "z"], default="z", help="up axis of the files (default z)")
+    m.add_argument("--structure", action="store_true", help="also draw the structure of both shapes")
+    m.add_argument("--labels", action="store_true", help="number the links")
+    m.add_argument("--resolution", default="1280x720", help="render size WxH")
+    return p.parse_args(argv)
+
+
+def import_mesh(path, name, up, sc):
+    """Read a mesh file through the native reader into a new object (file vertex order)."""
+    import math
+
+    from symcorr_blender import mesh_data
+
+    V, F = sc.read_mesh(path)
+    obj = mesh_data.new_mesh_object(name, V, F)
+    if len(obj.data.vertices) != len(V):
+        raise RuntimeError(f"Blender changed the vertex count of {path} ({len(V)} → {len(obj.data.vertices)})")
+    if up == "y":
+        obj.rotation_euler = (math.pi / 2, 0.0, 0.0)
+    elif up == "x":
+        obj.rotation_euler = (0.0, -math.pi / 2, 0.0)
+    for p in obj.data.polygons:
+        p.use_smooth = True
+    return obj
+
+
+def place_side_by_side(source, target):
+    """Put the two objects next to each other along x, both standing on z = 0."""
+    import bpy
+    import numpy as np
+
+    from symcorr_blender import display
+
+    bpy.context.view_layer.update()
+    boxes = []
+    for obj in (source, target):
+        P = display.world_points(obj, [c[:] for c in obj.bound_box])
+        boxes.append((P.min(axis=0), P.max(axis=0)))
+    gap = 0.25 * max(np.linalg.norm(b[1] - b[0]) for b in boxes)
+    x = 0.0
+    for obj, (lo, hi) in zip((source, target), boxes):
+        obj.location.x += x - lo[0]
+        obj.location.y -= (lo[1] + hi[1]) / 2
+        obj.location.z -= lo[2]
+        x += (hi[0] - lo[0]) + gap
+    bpy.context.view_layer.update()
+
+
+def render(path, resolution):
+    """Workbench render of the whole scene from a camera framing every visible object."""
+    import bpy
+    import numpy as np
+    from mathutils import Vector
+
+    from symcorr_blender import display
+
+    scene = bpy.context.scene
+    pts = np.vstack([display.world_points(o, [c[:] for c in o.bound_box])
+                     for o in scene.objects if o.type == 'MESH' and not o.hide_render])
+    lo, hi = pts.min(axis=0), pts.max(axis=0)
+    centre = (lo + hi) / 2
+    w, h = (int(x) for x in resolution.lower().split("x"))
+    cam_data = bpy.data.cameras.new("SymCorr camera")
+    cam_data.type = 'ORTHO'
+    cam = bpy.data.objects.new("SymCorr camera", cam_data)
+    scene.collection.objects.link(cam)
+    direction = Vector((0.35, -1.0, 0.45)).normalized()
+    extent = float(np.linalg.norm(hi - lo))
+    cam.location = Vector(centre) + direction * 3.0 * extent
+    cam.rotation_euler = (-direction).to_track_quat('-Z', 'Y').to_euler()
+    span_x = (hi[0] - lo[0]) * 1.08
+    span_z = (hi[2] - lo[2]) * 1.25
+    cam_data.ortho_scale = max(span_x, span_z * w / h, 1e-3)
+    cam_data.clip_end = 10.0 * extent
+    scene.camera = cam
+    scene.render.engine = 'BLENDER_WORKBENCH'
+    scene.render.resolution_x, scene.render.resolution_y = w, h
+    scene.render.resolution_percentage = 100
+    shading = scene.display.shading
+    shading.light = 'STUDIO'
+    shading.color_type = 'VERTEX'
+    shading.show_xray = True
+    shading.xray_alpha = 0.6
+    shading.show_cavity = False
+    scene.display.render_aa = '8'
+    scene.render.film_transparent = False
+    if scene.world is None:
+        scene.world = bpy.data.worlds.new("SymCorr world")
+    scene.world.color = (0.012, 0.014, 0.018)
+    scene.view_settings.view_transform = 'Standard'
+    scene.render.image_settings.file_format = 'PNG'
+    scene.render.filepath = os.path.abspath(path)
+    bpy.ops.render.render(write_still=True)
+
+
+def run_match(args):
+    import bpy
+
+    addon = _import_addon()
+    if not hasattr(bpy.types.Scene, "symcorr"):
+        addon.register()
+    from symcorr_blender import links, native, skeleton_object, structure
+
+    sc = native.load()
+    for path in (args.source, args.target):
+        if not os.path.isfile(path):
+            print(f"symcorr-blender: error: no such file: {path}", file=sys.stderr)
+            return BAD_INPUT
+    t0 = time.monotonic()
+    bpy.ops.wm.read_homefile(use_empty=True)
+    try:
+        src = import_mesh(args.source, os.path.splitext(os.path.basename(args.source))[0], args.up, sc)
+        tgt_name = os.path.splitext(os.path.basename(args.target))[0]
+        if tgt_name == src.name:
+            tgt_name += ".target"
+        tgt = import_mesh(args.target, tgt_name, args.up, sc)
+        for obj, sk_path in ((src, args.source_skeleton), (tgt, args.target_skeleton)):
+            if sk_path:
+                s = sc.read_skeleton(sk_path)
+                V, F = sc.read_mesh(args.source if obj is src else args.target)
+                if len(s.vertex_node) != len(V):
+                    s.remap(V, F)
+                skeleton_object.write_skeleton_object(obj, s)
+    except sc.Error as exc:
+        print(f"symcorr-blender: error: {exc}", file=sys.stderr)
+        return BAD_INPUT
+    place_side_by_side(src, tgt)
+    settings = bpy.context.scene.symcorr
+    settings.mode = args.mode
+    settings.orientation = not args.no_orientation
+    settings.partial = not args.no_partial
+    settings.show_labels = args.labels
+    for obj in bpy.context.view_layer.objects:
+        obj.select_set(obj in (src, tgt))
+    bpy.context.view_layer.objects.active = tgt
+    if args.structure:
+        if "FINISHED" not in bpy.ops.symcorr.show_structure():
+            return FAILURE
+    try:
+        bpy.ops.symcorr.match_selected()
+    except RuntimeError as exc:  # the operator's ERROR report
+        print(f"symcorr-blender: error: {str(exc).strip()}", file=sys.stderr)
+        return FAILURE
+    print(f"[symcorr] {settings.last_message}")
+    result = links.stored_result(src, tgt)
+    if args.json:
+        with open(args.json, "w") as f:
+            f.write(src["symcorr_match"])
+        print(f"[symcorr] wrote {args.json}")
+    bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.out))
+    print(f"[symcorr] wrote {args.out}")
+    if args.render:
+        render(args.render, args.resolution)
+        print(f"[symcorr] wrote {args.render}")
+    print(f"[symcorr] {len(result['matches'])} matches, total {time.monotonic() - t0:.1f} s")
+    return 0
+
+
+def main(argv):
+    try:
+        args = parse(argv)
+    except SystemExit as exc:
+        return int(exc.code or 0)
+    try:
+        if args.command == "match":
+            return run_match(args)
+    except Exception:  # never leave Blender with a traceback and exit code 0
+        traceback.print_exc()
+        return INTERNAL
+    return USAGE_ERROR
+
+
+if __name__ == "__main__":
+    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    code = main(argv)
+    sys.stdout.flush()
+    sys.stderr.flush()
+    os._exit(code)

@@ -1,0 +1,334 @@
+"""Operators (``bpy.ops.symcorr.*``). Every one is undoable and guarded: any failure of
+the input or the engine becomes an ``ERROR`` report (and the panel's last error),
+never an uncaught exception in Blender's UI.
+"""
+import json
+import os
+import time
+import traceback
+
+import bpy
+from bpy.props import IntProperty, StringProperty
+from bpy_extras.io_utils import ExportHelper, ImportHelper
+
+from . import display, engine, inspection, links, mesh_data, native, skeleton_object, structure
+
+
+def is_user_mesh(obj):
+    """A mesh the artist made (not something this add-on drew, not a skeleton object)."""
+    return obj is not None and obj.type == 'MESH' and obj.get("symcorr_role") is None
+
+
+def _leave_edit_mode(context):
+    obj = context.view_layer.objects.active if context.view_layer else None
+    if obj is not None and obj.mode == 'EDIT':
+        bpy.ops.object.mode_set(mode='OBJECT')
+
+
+def _mesh_of(obj):
+    """The mesh an object stands for: itself, or the parent of a skeleton object."""
+    if obj is not None and obj.get("symcorr_role") == "skeleton" and obj.parent is not None:
+        return obj.parent
+    return obj
+
+
+def _selected_meshes(context):
+    objs = [_mesh_of(o) for o in context.selected_objects]
+    seen, out = set(), []
+    for o in objs:
+        if o is not None and o.name not in seen:
+            seen.add(o.name)
+            out.append(o)
+    return out
+
+
+class GuardedOperator:
+    """Mixin: ``run(context)`` does the work; errors are reported, not raised."""
+
+    bl_options = {'REGISTER', 'UNDO'}
+
+    def execute(self, context):
+        settings = context.scene.symcorr
+        try:
+            native.load()
+            message = self.run(context)
+        except (mesh_data.InputError, native.NativeModuleError) as exc:
+            return self._fail(settings, str(exc))
+        except Exception as exc:  # engine errors (symcorr.Error and subclasses) and anything unexpected
+            sc = native._module
+            if sc is None or not isinstance(exc, sc.Error):
+                traceback.print_exc()
+            return self._fail(settings, f"{type(exc).__name__}: {exc}")
+        settings.last_error = ""
+        if message:
+            settings.last_message = message
+            self.report({'INFO'}, message)
+        return {'FINISHED'}
+
+    def _fail(self, settings, text):
+        settings.last_error = text
+        self.report({'ERROR'}, text)
+        return {'CANCELLED'}
+
+
+class SYMCORR_OT_extract_skeleton(GuardedOperator, bpy.types.Operator):
+    """Extract the curve skeleton of each selected mesh into an editable wire object <name>.skeleton"""
+
+    bl_idname = "symcorr.extract_skeleton"
+    bl_label = "Extract Skeleton"
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.selected_objects)
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        meshes = _selected_meshes(context)
+        if not meshes:
+            raise mesh_data.InputError("select one or more mesh objects")
+        sc = engine.module()
+        done = []
+        progress = engine.Progress(context, [(m.name, 1) for m in meshes])
+        try:
+            for i, obj in enumerate(meshes):
+                if not is_user_mesh(obj):
+                    raise mesh_data.InputError(f"'{obj.name}' is not a mesh object the add-on can skeletonize")
+                progress.begin_step(i)
+                V, F = mesh_data.mesh_arrays(obj)
+                t = time.monotonic()
+                s, info = sc.extract_skeleton(V, F, progress=lambda stage, f: progress.update(f, stage))
+                skeleton_object.write_skeleton_object(obj, s)
+                done.append(f"{obj.name}: {s.n_nodes} nodes, {s.kinds.count('end')} ends, "
+                            f"{s.kinds.count('junction')} junctions ({time.monotonic() - t:.2f} s)")
+        finally:
+            progress.end()
+        return "skeleton " + "; ".join(done)
+
+
+class SYMCORR_OT_update_skeleton(GuardedOperator, bpy.types.Operator):
+    """Re-read the edited skeleton object: recompute node kinds and re-map the mesh vertices to the nodes"""
+
+    bl_idname = "symcorr.update_skeleton"
+    bl_label = "Update Skeleton"
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.selected_objects) or context.active_object is not None
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        meshes = _selected_meshes(context) or [_mesh_of(context.active_object)]
+        sc = engine.module()
+        out = []
+        for obj in meshes:
+            if not is_user_mesh(obj):
+                raise mesh_data.InputError(f"'{obj.name}' is not a mesh with a skeleton")
+            V, F = mesh_data.mesh_arrays(obj)
+            s, edited = skeleton_object.update_skeleton_object(obj, sc, V, F)
+            out.append(f"{obj.name}: {s.n_nodes} nodes, {s.kinds.count('end')} ends, "
+                       f"{s.kinds.count('junction')} junctions{' (edited)' if edited else ' (unchanged)'}")
+        return "updated " + "; ".join(out)
+
+
+class SYMCORR_OT_import_skeleton(GuardedOperator, ImportHelper, bpy.types.Operator):
+    """Import a skeleton file (symcorr.skeleton/1 JSON) for the active mesh"""
+
+    bl_idname = "symcorr.import_skeleton"
+    bl_label = "Import Skeleton"
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        obj = _mesh_of(context.active_object)
+        V, F = mesh_data.mesh_arrays(obj)
+        if not os.path.isfile(self.filepath):
+            raise mesh_data.InputError(f"no such file: {self.filepath}")
+        sc = engine.module()
+        s = sc.read_skeleton(self.filepath)
+        remapped = len(s.vertex_node) != len(V)
+        if remapped:
+            s.remap(V, F)
+        s.validate(len(V))
+        skeleton_object.write_skeleton_object(obj, s)
+        return (f"{obj.name}: imported {s.n_nodes} nodes from {os.path.basename(self.filepath)}"
+                + (" (vertex map recomputed for this mesh)" if remapped else ""))
+
+
+class SYMCORR_OT_export_skeleton(GuardedOperator, ExportHelper, bpy.types.Operator):
+    """Export the (edited) skeleton of the active mesh as a symcorr.skeleton/1 JSON file"""
+
+    bl_idname = "symcorr.export_skeleton"
+    bl_label = "Export Skeleton"
+    filename_ext = ".json"
+    filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        obj = _mesh_of(context.active_object)
+        V, F = mesh_data.mesh_arrays(obj)
+        s, _ = skeleton_object.read_skeleton_object(obj, engine.module(), V, F)
+        engine.module().write_skeleton(self.filepath, s, obj.name)
+        return f"{obj.name}: wrote {s.n_nodes} nodes to {self.filepath}"
+
+
+class SYMCORR_OT_show_structure(GuardedOperator, bpy.types.Operator):
+    """Draw feature nodes (by kind), symmetry pairs, core paths and weak connecters of each selected mesh"""
+
+    bl_idname = "symcorr.show_structure"
+    bl_label = "Show Structure"
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.selected_objects)
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        meshes = [m for m in _selected_meshes(context) if m.get("symcorr_role") is None]
+        if not meshes:
+            raise mesh_data.InputError("select one or more mesh objects")
+        settings = context.scene.symcorr
+        out = []
+        progress = engine.Progress(context, [(m.name, 1) for m in meshes])
+        try:
+            for i, obj in enumerate(meshes):
+                progress.begin_step(i)
+                prepared, _ = engine.prepared_shape(obj, "thesis", progress)
+                structure.draw_structure(context, obj, prepared, settings.show_structure)
+                out.append(f"{obj.name}: {prepared.n_features} features, {len(prepared.symmetry_pairs)} symmetry "
+                           f"pairs, {len(prepared.core_paths)} core paths, "
+                           f"{len(prepared.weak_connecters)} weak connecters")
+        finally:
+            progress.end()
+        return "; ".join(out)
+
+
+class SYMCORR_OT_match_selected(GuardedOperator, bpy.types.Operator):
+    """Match the two selected meshes (the active one is the target) with the panel's options"""
+
+    bl_idname = "symcorr.match_selected"
+    bl_label = "Match Selected"
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.selected_objects)
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        source, target = selected_pair(context)
+        settings = context.scene.symcorr
+        t = time.monotonic()
+        result, text, notes = engine.match_objects(source, target, settings, context)
+        links.store_result(source, target, text)
+        if settings.draw_after_match:
+            links.draw_links(context, source, target, result, settings.show_labels)
+        n = len(result["matches"])
+        msg = (f"{source.name} → {target.name}: {n} matches of {len(result['source']['feature_nodes'])} / "
+               f"{len(result['target']['feature_nodes'])} feature nodes ({settings.mode}, "
+               f"{time.monotonic() - t:.2f} s)")
+        if n == 0 and result.get("reason"):
+            msg += f"; no match: {result['reason']}"
+        if notes:
+            msg += "; " + "; ".join(notes)
+        return msg
+
+
+def selected_pair(context):
+    """(source, target) from the selection: exactly two meshes, the active one is the target."""
+    objs = [o for o in context.selected_objects if o.get("symcorr_role") is None]
+    if len(objs) != 2:
+        raise mesh_data.InputError(f"select exactly two mesh objects (source, then target as active); "
+                                   f"{len(objs)} selected")
+    for o in objs:
+        if o.type != 'MESH':
+            raise mesh_data.InputError(f"'{o.name}' is a {o.type.lower()} object, not a mesh")
+    target = context.view_layer.objects.active
+    if target not in objs:
+        raise mesh_data.InputError("make one of the two selected meshes active: the active one is the target")
+    source = objs[0] if objs[1] == target else objs[1]
+    return source, target
+
+
+class SYMCORR_OT_draw_links(GuardedOperator, bpy.types.Operator):
+    """Draw the stored match of the two selected meshes as a links object in the SymCorr collection"""
+
+    bl_idname = "symcorr.draw_links"
+    bl_label = "Draw Links"
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.selected_objects)
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        source, target = selected_pair(context)
+        result = links.stored_result(source, target)
+        if result is None:
+            raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}': run Match Selected")
+        obj = links.draw_links(context, source, target, result, context.scene.symcorr.show_labels)
+        return f"{obj.name}: {len(obj.data.edges)} links"
+
+
+class SYMCORR_OT_inspect_link(GuardedOperator, bpy.types.Operator):
+    """Highlight one link's two nodes and show its score and kinds (index -1: the selected edge)"""
+
+    bl_idname = "symcorr.inspect_link"
+    bl_label = "Inspect Link"
+
+    index: IntProperty(name="Link", default=-1, min=-1)
+
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+    def run(self, context):
+        obj = context.active_object
+        if obj.get("symcorr_role") == "links_display" and obj.parent is not None:
+            obj = obj.parent
+        if obj.get("symcorr_role") != "links":
+            raise mesh_data.InputError("make a links object active (SymCorr collection)")
+        _leave_edit_mode(context)
+        index = self.index if self.index >= 0 else inspection.selected_edge(obj)
+        if index < 0:
+            raise mesh_data.InputError("select a link edge in Edit Mode, or give its index")
+        if index >= len(obj.symcorr_links):
+            raise mesh_data.InputError(f"link {index} does not exist ({len(obj.symcorr_links)} links)")
+        obj.symcorr_active_link = index  # update callback draws the highlight
+        inspection.highlight(context, obj, index)
+        return inspection.describe(obj, index)
+
+
+class SYMCORR_OT_clear(GuardedOperator, bpy.types.Operator):
+    """Delete everything the add-on drew (structure, links, highlight); skeletons and results stay"""
+
+    bl_idname = "symcorr.clear"
+    bl_label = "Clear Drawings"
+
+    def run(self, context):
+        roles = {"structure", "links", "links_display", "highlight"}
+        n = sum(1 for o in bpy.data.objects if o.get("symcorr_role") in roles)
+        display.remove_objects(lambda o: o.get("symcorr_role") in roles)
+        return f"removed {n} objects"
+
+
+classes = (SYMCORR_OT_extract_skeleton, SYMCORR_OT_update_skeleton, SYMCORR_OT_import_skeleton,
+           SYMCORR_OT_export_skeleton, SYMCORR_OT_show_structure, SYMCORR_OT_match_selected,
+           SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_clear)
+
+
+def register():
+    for c in classes:
+        bpy.utils.register_class(c)
+
+
+def unregister():
+    for c in reversed(classes):
+        bpy.utils.unregister_class(c)

@@ -1,0 +1,340 @@
+"""Every operator of the add-on on generated shapes: poll, execute, what it creates."""
+import json
+import math
+import os
+
+import numpy as np
+import pytest
+
+from conftest import add_shape, select, shape_arrays
+
+OPERATORS = ["extract_skeleton", "update_skeleton", "import_skeleton", "export_skeleton", "show_structure",
+             "match_selected", "draw_links", "inspect_link", "clear"]
+
+
+def op(name):
+    import bpy
+
+    return getattr(bpy.ops.symcorr, name)
+
+
+def world(obj, p):
+    M = np.array(obj.matrix_world)
+    return M[:3, :3] @ np.asarray(p, dtype=float) + M[:3, 3]
+
+
+def test_every_operator_is_registered_and_undoable(addon):
+    import bpy
+
+    for name in OPERATORS:
+        cls = getattr(bpy.types, f"SYMCORR_OT_{name}")
+        assert "UNDO" in cls.bl_options and "REGISTER" in cls.bl_options, name
+
+
+def test_polls_need_a_selection(addon):
+    import bpy
+
+    assert not op("extract_skeleton").poll()
+    assert not op("match_selected").poll()
+    assert not op("show_structure").poll()
+    obj = add_shape("quadruped")
+    select([obj], obj)
+    assert op("extract_skeleton").poll()
+    assert op("match_selected").poll()
+    assert op("update_skeleton").poll()
+    assert op("inspect_link").poll()
+    assert bpy.context.active_object is obj
+
+
+def test_extract_skeleton_object_matches_native_skeleton(addon):
+    import bpy
+    import symcorr
+    from symcorr_blender import skeleton_object
+
+    obj = add_shape("quadruped")
+    select([obj], obj)
+    assert op("extract_skeleton")() == {"FINISHED"}
+    sk = bpy.data.objects[f"{obj.name}.skeleton"]
+    assert sk.parent is obj and sk.get("symcorr_role") == "skeleton"
+    assert len(sk.data.polygons) == 0 and len(sk.data.edges) > 0
+    V, F = shape_arrays("quadruped")
+    native, _ = symcorr.extract_skeleton(V, F)
+    assert len(sk.data.vertices) == native.n_nodes
+    assert len(sk.data.edges) == native.n_edges
+    radius = np.array([d.value for d in sk.data.attributes["radius"].data])
+    assert np.allclose(radius, native.radius, rtol=1e-5)
+    kinds = [skeleton_object.KIND_NAMES[d.value] for d in sk.data.attributes["kind"].data]
+    assert kinds == native.kinds
+    assert kinds.count("end") == 6  # 4 feet, head, tail
+    node = np.array([d.value for d in obj.data.attributes["symcorr_node"].data])
+    assert np.array_equal(node, native.vertex_node)
+    # world placement: the skeleton follows its mesh
+    obj.location = (2.0, -1.0, 0.5)
+    bpy.context.view_layer.update()
+    assert np.allclose(world(sk, sk.data.vertices[0].co), world(obj, native.positions[0]), atol=1e-5)
+
+
+def _delete_tail_branch(sk):
+    """Delete the branch of the end node farthest back (-x, the tail) with bmesh; returns its end position."""
+    import bmesh
+
+    me = sk.data
+    bm = bmesh.new()
+    bm.from_mesh(me)
+    bm.verts.ensure_lookup_table()
+    kind = bm.verts.layers.int.get("kind")
+    ends = [v for v in bm.verts if v[kind] == 1]
+    tail = min(ends, key=lambda v: v.co.x)
+    tip = tuple(tail.co)
+    branch, prev, cur = [tail], None, tail
+    while True:
+        nxt = [e.other_vert(cur) for e in cur.link_edges if e.other_vert(cur) is not prev]
+        if len(cur.link_edges) > 2 and cur is not tail or not nxt:
+            break
+        if len(nxt[0].link_edges) > 2:
+            break
+        prev, cur = cur, nxt[0]
+        branch.append(cur)
+    bmesh.ops.delete(bm, geom=branch, context='VERTS')
+    bm.to_mesh(me)
+    bm.free()
+    me.update()
+    return np.array(tip)
+
+
+def test_edited_skeleton_changes_the_next_match(addon):
+    import bpy
+
+    a = add_shape("quadruped", "A")
+    b = add_shape("quadruped", "B", location=(3, 0, 0))
+    select([a, b], b)
+    assert op("match_selected")() == {"FINISHED"}
+    before = json.loads(b["symcorr_match"])
+    ends_before = [f for f in before["source"]["feature_nodes"] if f["kind"] == "end"]
+    assert len(ends_before) == 6
+    sk = bpy.data.objects["A.skeleton"]
+    tip = _delete_tail_branch(sk)
+    assert op("match_selected")() == {"FINISHED"}
+    after = json.loads(b["symcorr_match"])
+    ends_after = [f for f in after["source"]["feature_nodes"] if f["kind"] == "end"]
+    assert len(ends_after) == 5
+    assert min(np.linalg.norm(np.array(f["position"]) - tip) for f in ends_after) > 0.1
+    # the match re-read the edit: the skeleton object was rewritten with the new kinds, digest up to date
+    from symcorr_blender import skeleton_object
+
+    assert not skeleton_object.is_edited(bpy.data.objects["A.skeleton"])
+    assert len(after["target"]["feature_nodes"]) == len(before["target"]["feature_nodes"])
+
+
+def test_update_skeleton_recomputes_kinds_and_vertex_map(addon):
+    import bpy
+    from symcorr_blender import skeleton_object
+
+    obj = add_shape("quadruped")
+    select([obj], obj)
+    op("extract_skeleton")()
+    sk = bpy.data.objects["quadruped.skeleton"]
+    n0 = len(sk.data.vertices)
+    _delete_tail_branch(sk)
+    select([sk], sk)
+    assert op("update_skeleton")() == {"FINISHED"}
+    sk = bpy.data.objects["quadruped.skeleton"]
+    kinds = [d.value for d in sk.data.attributes["kind"].data]
+    assert kinds.count(1) == 5
+    assert len(sk.data.vertices) < n0
+    node = np.array([d.value for d in obj.data.attributes["symcorr_node"].data])
+    assert node.min() >= 0 and node.max() < len(sk.data.vertices)
+    assert len(np.unique(node)) > len(sk.data.vertices) // 2  # vertices spread over the nodes
+    assert "(edited)" in bpy.context.scene.symcorr.last_message
+    assert skeleton_object.skeleton_object_of(obj) is sk
+
+
+def test_export_then_import_skeleton(addon, tmp_path):
+    import bpy
+
+    obj = add_shape("quadruped")
+    select([obj], obj)
+    op("extract_skeleton")()
+    n = len(bpy.data.objects["quadruped.skeleton"].data.vertices)
+    path = str(tmp_path / "q.skeleton.json")
+    assert op("export_skeleton")(filepath=path) == {"FINISHED"}
+    with open(path) as f:
+        data = json.load(f)
+    assert data["format"] == "symcorr.skeleton/1"
+    bpy.data.objects.remove(bpy.data.objects["quadruped.skeleton"])
+    assert op("import_skeleton")(filepath=path) == {"FINISHED"}
+    assert len(bpy.data.objects["quadruped.skeleton"].data.vertices) == n
+    with pytest.raises(RuntimeError, match="no such file"):
+        op("import_skeleton")(filepath=str(tmp_path / "missing.json"))
+
+
+def test_show_structure_draws_and_toggles(addon):
+    import bpy
+
+    obj = add_shape("humanoid")
+    select([obj], obj)
+    assert op("show_structure")() == {"FINISHED"}
+    feats = bpy.data.objects["humanoid.features"]
+    assert feats.parent is obj and feats.users_collection[0].name == "SymCorr"
+    n_feat = len(feats.data.vertices) // 42  # one icosphere (42 vertices) per feature node
+    assert n_feat >= 7  # 5 ends + the two junctions
+    sym = bpy.data.objects["humanoid.symmetry"]
+    assert len(sym.data.polygons) == 2 * 16  # two symmetry pairs (arms, legs), one 16-face tube each
+    core = bpy.data.objects["humanoid.core"]
+    assert len(core.data.polygons) >= 16  # the symmetry axis (spine) as a chain of tubes
+    assert "2 symmetry pairs" in bpy.context.scene.symcorr.last_message
+    bpy.context.scene.symcorr.show_structure = False
+    assert all(bpy.data.objects[f"humanoid.{p}"].hide_viewport for p in ("features", "symmetry", "core", "weak"))
+    bpy.context.scene.symcorr.show_structure = True
+    assert not feats.hide_viewport
+
+
+def _match_pair(translate=True):
+    import bpy
+
+    a = add_shape("quadruped", "A")
+    b = add_shape("quadruped", "B")
+    if translate:
+        a.location = (-1.0, 2.0, 0.5)
+        a.rotation_euler = (0.3, -0.2, 0.9)
+        a.scale = (1.5, 1.5, 1.5)
+        b.location = (4.0, 0.0, -1.0)
+        b.rotation_euler = (0.0, 0.0, math.pi / 2)
+        b.scale = (0.7, 0.8, 0.9)
+    bpy.context.view_layer.update()
+    select([a, b], b)
+    assert op("match_selected")() == {"FINISHED"}
+    return a, b
+
+
+def test_links_have_one_edge_per_match_at_world_positions(addon):
+    import bpy
+
+    a, b = _match_pair(translate=True)
+    result = json.loads(b["symcorr_match"])
+    links = bpy.data.objects["A→B links"]
+    assert links.users_collection[0].name == "SymCorr"
+    assert len(result["matches"]) >= 6
+    assert len(links.data.edges) == len(result["matches"])
+    ska, skb = bpy.data.objects["A.skeleton"], bpy.data.objects["B.skeleton"]
+    S, T = result["source"]["feature_nodes"], result["target"]["feature_nodes"]
+    for k, m in enumerate(result["matches"]):
+        e = links.data.edges[k]
+        p, q = (np.array(links.data.vertices[i].co) for i in e.vertices)
+        assert np.allclose(p, world(a, S[m["source"]]["position"]), atol=1e-4)
+        assert np.allclose(q, world(b, T[m["target"]]["position"]), atol=1e-4)
+        # the same point as the skeleton object's node, through the parenting
+        assert np.allclose(p, world(ska, ska.data.vertices[S[m["source"]]["skeleton_node"]].co), atol=1e-4)
+        assert np.allclose(q, world(skb, skb.data.vertices[T[m["target"]]["skeleton_node"]].co), atol=1e-4)
+    scores = [d.value for d in links.data.attributes["score"].data]
+    assert np.allclose(scores, [m["score"] for m in result["matches"]], atol=1e-6)
+    colours = np.array([d.color[:] for d in links.data.color_attributes["symcorr_color"].data])
+    assert np.allclose(colours[0::2], colours[1::2])  # one hue per link, same at both ends
+    assert len({tuple(np.round(c, 3)) for c in colours[0::2]}) == len(result["matches"])
+    assert len(links.symcorr_links) == len(result["matches"])
+
+
+def test_object_transforms_do_not_change_the_result(addon):
+    import bpy
+
+    a, b = _match_pair(translate=False)
+    plain = json.loads(b["symcorr_match"])["matches"]
+    bpy.ops.wm.read_homefile(use_empty=True)
+    a, b = _match_pair(translate=True)
+    moved = json.loads(b["symcorr_match"])["matches"]
+    assert [(m["source"], m["target"]) for m in plain] == [(m["source"], m["target"]) for m in moved]
+
+
+def test_identical_shapes_match_identically(addon):
+    a, b = _match_pair(translate=True)
+    result = json.loads(b["symcorr_match"])
+    S, T = result["source"]["feature_nodes"], result["target"]["feature_nodes"]
+    assert len(result["matches"]) == len(S) == len(T)
+    for m in result["matches"]:
+        assert S[m["source"]]["surface_vertex"] == T[m["target"]]["surface_vertex"]
+
+
+def test_redraw_replaces_and_clear_removes(addon):
+    import bpy
+
+    a, b = _match_pair(translate=False)
+    n_objects = len(bpy.data.objects)
+    assert op("draw_links")() == {"FINISHED"}
+    assert len(bpy.data.objects) == n_objects
+    assert op("clear")() == {"FINISHED"}
+    assert "A→B links" not in bpy.data.objects
+    assert "A.skeleton" in bpy.data.objects and b.get("symcorr_match")
+    assert op("draw_links")() == {"FINISHED"}
+    assert "A→B links" in bpy.data.objects
+
+
+def test_labels(addon):
+    import bpy
+
+    bpy.context.scene.symcorr.show_labels = True
+    a, b = _match_pair(translate=False)
+    labels = [o for o in bpy.data.objects if o.type == 'FONT' and o.parent is bpy.data.objects["A→B links"]]
+    assert len(labels) == len(json.loads(b["symcorr_match"])["matches"])
+
+
+def test_inspect_link_highlights_its_nodes(addon):
+    import bpy
+
+    a, b = _match_pair(translate=True)
+    links = bpy.data.objects["A→B links"]
+    select([links], links)
+    assert op("inspect_link")(index=2) == {"FINISHED"}
+    hl = bpy.data.objects["SymCorr highlight"]
+    item = links.symcorr_links[2]
+    V = np.array([v.co[:] for v in hl.data.vertices])
+    centres = [V[:42].mean(axis=0), V[42:84].mean(axis=0)]
+    assert np.allclose(centres[0], item.source_position, atol=1e-4)
+    assert np.allclose(centres[1], item.target_position, atol=1e-4)
+    assert "score" in bpy.context.scene.symcorr.last_message
+    # selecting an edge (as in Edit Mode) and inspecting without an index
+    for e in links.data.edges:
+        e.select = e.index == 1
+    assert op("inspect_link")() == {"FINISHED"}
+    assert links.symcorr_active_link == 1
+    assert bpy.data.objects["SymCorr highlight"]["symcorr_link"] == 1
+    with pytest.raises(RuntimeError, match="does not exist"):
+        op("inspect_link")(index=999)
+
+
+def test_electors_mode_and_options(addon):
+    import bpy
+
+    s = bpy.context.scene.symcorr
+    s.mode = "electors"
+    s.partial = False
+    s.custom_tolerances = True
+    s.rotation_distortion_tolerance = 2.0
+    a, b = _match_pair(translate=False)
+    result = json.loads(b["symcorr_match"])
+    assert result["mode"] == "electors"
+    assert len(result["matches"]) > 0
+
+
+def test_save_and_reload_keep_results(addon, tmp_path):
+    import bpy
+
+    a, b = _match_pair(translate=True)
+    text = b["symcorr_match"]
+    n_links = len(bpy.data.objects["A→B links"].data.edges)
+    path = str(tmp_path / "saved.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=path)
+    bpy.ops.wm.read_homefile(use_empty=True)
+    assert "B" not in bpy.data.objects
+    bpy.ops.wm.open_mainfile(filepath=path)
+    b = bpy.data.objects["B"]
+    assert json.loads(b["symcorr_match"]) == json.loads(text)
+    links = bpy.data.objects["A→B links"]
+    assert len(links.data.edges) == n_links and len(links.symcorr_links) == n_links
+    assert "radius" in bpy.data.objects["A.skeleton"].data.attributes
+    # the reloaded skeleton is used as is (not edited)
+    from symcorr_blender import skeleton_object
+
+    assert not skeleton_object.is_edited(bpy.data.objects["A.skeleton"])
+    select([bpy.data.objects["A"], b], b)
+    assert op("match_selected")() == {"FINISHED"}
+    assert json.loads(b["symcorr_match"])["matches"] == json.loads(text)["matches"]
