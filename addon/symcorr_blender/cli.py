@@ -50,6 +50,8 @@ def parse(argv):
     m.add_argument("--source-skeleton", help="skeleton JSON of the source (default: extracted)")
     m.add_argument("--target-skeleton", help="skeleton JSON of the target (default: extracted)")
     m.add_argument("--up", choices=["x", "y", "z"], default="z", help="up axis of the files (default z)")
+    m.add_argument("--no-align", action="store_true",
+                   help="keep the file orientation (default: turn each shape's long axis along x for display)")
     m.add_argument("--structure", action="store_true", help="also draw the structure of both shapes")
     m.add_argument("--labels", action="store_true", help="number the links")
     m.add_argument("--resolution", default="1280x720", help="render size WxH")
@@ -75,13 +77,36 @@ def import_mesh(path, name, up, sc):
     return obj
 
 
-def place_side_by_side(source, target):
+def align_long_axis(obj):
+    """Turn ``obj`` about the world z axis so its longest horizontal extent runs along x (display only)."""
+    import bpy
+    import numpy as np
+    from mathutils import Matrix
+
+    from symcorr_blender import display
+
+    bpy.context.view_layer.update()
+    n = len(obj.data.vertices)
+    P = np.empty(n * 3)
+    obj.data.vertices.foreach_get("co", P)
+    W = display.world_points(obj, P.reshape(-1, 3))[:, :2]
+    W = W - W.mean(axis=0)
+    _, vecs = np.linalg.eigh(W.T @ W)
+    major = vecs[:, -1]
+    angle = float(np.arctan2(major[1], major[0]))
+    obj.matrix_world = Matrix.Rotation(-angle, 4, 'Z') @ obj.matrix_world
+
+
+def place_side_by_side(source, target, align=True):
     """Put the two objects next to each other along x, both standing on z = 0."""
     import bpy
     import numpy as np
 
     from symcorr_blender import display
 
+    if align:
+        align_long_axis(source)
+        align_long_axis(target)
     bpy.context.view_layer.update()
     boxes = []
     for obj in (source, target):
@@ -175,7 +200,7 @@ def run_match(args):
     except sc.Error as exc:
         print(f"symcorr-blender: error: {exc}", file=sys.stderr)
         return BAD_INPUT
-    place_side_by_side(src, tgt)
+    place_side_by_side(src, tgt, align=not args.no_align)
     settings = bpy.context.scene.symcorr
     settings.mode = args.mode
     settings.orientation = not args.no_orientation

@@ -9,8 +9,8 @@ HIGHLIGHT = "SymCorr highlight"
 def describe(links_obj, index):
     """One-line description of link ``index`` of a links object."""
     item = links_obj.symcorr_links[index]
-    return (f"link {index}: source feature {item.source} ({item.source_kind}) → target feature "
-            f"{item.target} ({item.target_kind}), score {item.score:.3f}")
+    return (f"link {index}: source {item.source} ({item.source_kind}) → target {item.target} "
+            f"({item.target_kind}), score {item.score:.3f}")
 
 
 def selected_edge(links_obj):

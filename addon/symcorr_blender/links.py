@@ -14,7 +14,7 @@ import numpy as np
 
 from . import display, mesh_data
 
-UNMATCHED_COLOUR = (0.55, 0.55, 0.55, 1.0)
+UNMATCHED_COLOUR = (0.12, 0.12, 0.14, 1.0)  # dark grey: feature nodes left unmatched
 
 
 def links_name(source, target):

@@ -43,7 +43,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
             box = layout.box()
             box.alert = True
             box.label(text="Native module missing", icon='ERROR')
-            for line in _wrap(str(exc), 48):
+            for line in _wrap(str(exc), 34):
                 box.label(text=line)
             return
 
@@ -98,7 +98,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
                               rows=4)
             i = links_obj.symcorr_active_link
             if 0 <= i < len(links_obj.symcorr_links):
-                for line in _wrap(inspection.describe(links_obj, i), 44):
+                for line in _wrap(inspection.describe(links_obj, i), 34):
                     box.label(text=line)
             if context.active_object is links_obj and links_obj.mode == 'EDIT':
                 box.operator("symcorr.inspect_link", text="Inspect selected edge").index = -1
@@ -106,10 +106,10 @@ class SYMCORR_PT_main(bpy.types.Panel):
         if settings.last_error:
             box = layout.box()
             box.alert = True
-            for line in _wrap(settings.last_error, 48):
-                box.label(text=line, icon='ERROR' if line is settings.last_error else 'NONE')
+            for k, line in enumerate(_wrap(settings.last_error, 34)):
+                box.label(text=line, icon='ERROR' if k == 0 else 'NONE')
         elif settings.last_message:
-            for line in _wrap(settings.last_message, 48)[:6]:
+            for line in _wrap(settings.last_message, 34)[:8]:
                 layout.label(text=line)
         layout.label(text=f"symcorr {getattr(module, '__version__', '?')}")
 
