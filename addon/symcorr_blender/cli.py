@@ -19,13 +19,23 @@ USAGE_ERROR, BAD_INPUT, FAILURE, INTERNAL = 1, 2, 3, 4
 
 
 def _import_addon():
+    """The add-on package this file belongs to (whatever its folder is called once installed)."""
+    import importlib
+
+    if __package__:
+        return importlib.import_module(__package__)
     here = os.path.dirname(os.path.abspath(__file__))
     parent = os.path.dirname(here)
     if parent not in sys.path:
         sys.path.insert(0, parent)
+    return importlib.import_module(os.path.basename(here))
+
+
+def _sub(name):
+    """A submodule of the add-on package (``_sub("links")``)."""
     import importlib
 
-    return importlib.import_module(os.path.basename(here))
+    return importlib.import_module(f"{_import_addon().__name__}.{name}")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -62,8 +72,7 @@ def import_mesh(path, name, up, sc):
     """Read a mesh file through the native reader into a new object (file vertex order)."""
     import math
 
-    from symcorr_blender import mesh_data
-
+    mesh_data = _sub("mesh_data")
     V, F = sc.read_mesh(path)
     obj = mesh_data.new_mesh_object(name, V, F)
     if len(obj.data.vertices) != len(V):
@@ -83,8 +92,7 @@ def align_long_axis(obj):
     import numpy as np
     from mathutils import Matrix
 
-    from symcorr_blender import display
-
+    display = _sub("display")
     bpy.context.view_layer.update()
     n = len(obj.data.vertices)
     P = np.empty(n * 3)
@@ -102,8 +110,7 @@ def place_side_by_side(source, target, align=True):
     import bpy
     import numpy as np
 
-    from symcorr_blender import display
-
+    display = _sub("display")
     if align:
         align_long_axis(source)
         align_long_axis(target)
@@ -128,8 +135,7 @@ def render(path, resolution):
     import numpy as np
     from mathutils import Vector
 
-    from symcorr_blender import display
-
+    display = _sub("display")
     scene = bpy.context.scene
     pts = np.vstack([display.world_points(o, [c[:] for c in o.bound_box])
                      for o in scene.objects if o.type == 'MESH' and not o.hide_render])
@@ -175,7 +181,7 @@ def run_match(args):
     addon = _import_addon()
     if not hasattr(bpy.types.Scene, "symcorr"):
         addon.register()
-    from symcorr_blender import links, native, skeleton_object, structure
+    links, native, skeleton_object = _sub("links"), _sub("native"), _sub("skeleton_object")
 
     sc = native.load()
     for path in (args.source, args.target):

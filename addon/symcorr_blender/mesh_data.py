@@ -52,7 +52,7 @@ def new_mesh_object(name, V, F=None, edges=None, collection=None):
     faces = [] if F is None else np.asarray(F, dtype=np.int64).reshape(-1, 3).tolist()
     E = [] if edges is None else np.asarray(edges, dtype=np.int64).reshape(-1, 2).tolist()
     me.from_pydata(V.tolist(), E, faces)
-    me.validate(verbose=False, clean_customdata=False)
+    me.validate(verbose=False)
     me.update()
     obj = bpy.data.objects.new(name, me)
     (collection or bpy.context.scene.collection).objects.link(obj)

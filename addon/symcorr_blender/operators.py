@@ -42,6 +42,24 @@ def _selected_meshes(context):
     return out
 
 
+def _user_meshes(context):
+    """Selected meshes to work on, and the names of selected objects that are skipped (lights, cameras, …).
+
+    Raises InputError when nothing usable is selected.
+    """
+    meshes, skipped = [], []
+    for obj in _selected_meshes(context):
+        (meshes if is_user_mesh(obj) else skipped).append(obj)
+    if not meshes:
+        names = ", ".join(f"'{o.name}' ({o.type.lower()})" for o in skipped)
+        raise mesh_data.InputError("select one or more mesh objects" + (f": {names} is not a mesh" if names else ""))
+    return meshes, [o.name for o in skipped]
+
+
+def _skipped_note(skipped):
+    return f" (skipped, not meshes: {', '.join(skipped)})" if skipped else ""
+
+
 class GuardedOperator:
     """Mixin: ``run(context)`` does the work; errors are reported, not raised."""
 
@@ -83,16 +101,12 @@ class SYMCORR_OT_extract_skeleton(GuardedOperator, bpy.types.Operator):
 
     def run(self, context):
         _leave_edit_mode(context)
-        meshes = _selected_meshes(context)
-        if not meshes:
-            raise mesh_data.InputError("select one or more mesh objects")
+        meshes, skipped = _user_meshes(context)
         sc = engine.module()
         done = []
         progress = engine.Progress(context, [(m.name, 1) for m in meshes])
         try:
             for i, obj in enumerate(meshes):
-                if not is_user_mesh(obj):
-                    raise mesh_data.InputError(f"'{obj.name}' is not a mesh object the add-on can skeletonize")
                 progress.begin_step(i)
                 V, F = mesh_data.mesh_arrays(obj)
                 t = time.monotonic()
@@ -102,7 +116,7 @@ class SYMCORR_OT_extract_skeleton(GuardedOperator, bpy.types.Operator):
                             f"{s.kinds.count('junction')} junctions ({time.monotonic() - t:.2f} s)")
         finally:
             progress.end()
-        return "skeleton " + "; ".join(done)
+        return "skeleton " + "; ".join(done) + _skipped_note(skipped)
 
 
 class SYMCORR_OT_update_skeleton(GuardedOperator, bpy.types.Operator):
@@ -192,9 +206,7 @@ class SYMCORR_OT_show_structure(GuardedOperator, bpy.types.Operator):
 
     def run(self, context):
         _leave_edit_mode(context)
-        meshes = [m for m in _selected_meshes(context) if m.get("symcorr_role") is None]
-        if not meshes:
-            raise mesh_data.InputError("select one or more mesh objects")
+        meshes, skipped = _user_meshes(context)
         settings = context.scene.symcorr
         out = []
         progress = engine.Progress(context, [(m.name, 1) for m in meshes])
@@ -208,7 +220,7 @@ class SYMCORR_OT_show_structure(GuardedOperator, bpy.types.Operator):
                            f"{len(prepared.weak_connecters)} weak connecters")
         finally:
             progress.end()
-        return "; ".join(out)
+        return "; ".join(out) + _skipped_note(skipped)
 
 
 class SYMCORR_OT_match_selected(GuardedOperator, bpy.types.Operator):
