@@ -135,3 +135,27 @@ def test_zip_is_installable(tmp_path):
             "print('OPS=' + str(hasattr(bpy.ops.symcorr, 'extract_skeleton')))")
     r = run_blender(["--python-expr", code], env=env)
     assert "OPS=True" in r.stdout, r.stdout[-2000:] + r.stderr[-2000:]
+
+
+def test_missing_or_foreign_native_module_is_reported(tmp_path):
+    """An installed add-on whose module was built for another Python says so; operators report it, no crash."""
+    scripts = tmp_path / "scripts"
+    addons = scripts / "addons"
+    r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "install_addon.py"), "--target", str(addons)],
+                       capture_output=True, text=True)
+    assert r.returncode == 0, r.stdout + r.stderr
+    lib = addons / "symcorr_blender" / "lib" / "symcorr"
+    so = next(p for p in lib.iterdir() if p.name.startswith("_native"))
+    so.rename(lib / "_native.cpython-39-x86_64-linux-gnu.so")  # as if built for Python 3.9
+    env = dict(os.environ, BLENDER_USER_SCRIPTS=str(scripts))
+    env.pop("PYTHONPATH", None)
+    code = ("import bpy, addon_utils; addon_utils.enable('symcorr_blender'); "
+            "from symcorr_blender import native; print('MSG=' + str(native.error_message())); "
+            "bpy.ops.mesh.primitive_cube_add()\n"
+            "try:\n    bpy.ops.symcorr.extract_skeleton()\nexcept RuntimeError as e:\n    print('OPERR=' + str(e))")
+    r = run_blender(["--python-expr", code], env=env)
+    out = r.stdout
+    assert "MSG=" in out and "OPERR=" in out, out[-2000:] + r.stderr[-2000:]
+    msg = out.split("MSG=")[1].splitlines()[0]
+    assert "cpython-39" in msg and "cpython-311" in msg and "rebuild" in msg, msg
+    assert "native module not available" in out.split("OPERR=")[1]
