@@ -107,7 +107,9 @@ sys.path.insert(0, HERE)
 
 try:
     import symcorr
-except ImportError:  # fall back to the in-tree build
+except ImportError as _ex:  # fall back to the in-tree build, and say so (it may be another build than meant)
+    print("evaluate: cannot import symcorr from PYTHONPATH (%s); falling back to build/python" % _ex,
+          file=sys.stderr)
     sys.path.insert(0, os.path.join(REPO, "build", "python"))
     import symcorr
 
@@ -271,8 +273,9 @@ class Runner:
                 else:
                     M = self.mesh(key)
                     V, F = M.V, M.F.astype(np.int32)
+                skel = self._cached_skeleton(key, V, F)
                 t = time.perf_counter()
-                P = symcorr.prepare((V, F), mode=mode, name=key)
+                P = symcorr.prepare((V, F), mode=mode, name=key, skeleton=skel)
                 dt = time.perf_counter() - t
                 self.prepared[k] = {"shape": P, "seconds": dt, "n_features": P.n_features,
                                     "messages": list(P.messages), "vertices": len(V), "faces": len(F)}
@@ -283,6 +286,23 @@ class Runner:
                                     "seconds": time.perf_counter() - t}
                 log("    prepare FAILED %s [%s]: %s" % (key, mode, self.prepared[k]["error"]))
         return self.prepared[k]
+
+    def _cached_skeleton(self, key, V, F):
+        """With --skeleton-cache: the mesh's skeleton from DIR (extracted and stored on first use).
+        The cache file name holds a hash of the vertex and face arrays; a skeleton read back gives
+        the same preparation as the extracted one (lossless JSON), only faster."""
+        d = self.args.skeleton_cache
+        if not d:
+            return None
+        import hashlib
+        h = hashlib.sha1(np.ascontiguousarray(V, dtype=np.float64).tobytes())
+        h.update(np.ascontiguousarray(F, dtype=np.int64).tobytes())
+        path = os.path.join(d, "%s_%s.json" % (mesh_label(key).replace("(", "_").replace(")", ""), h.hexdigest()[:12]))
+        if os.path.exists(path):
+            return symcorr.read_skeleton(path)
+        skel, _ = symcorr.extract_skeleton(V, F.astype(np.int32))
+        symcorr.write_skeleton(path, skel, key)
+        return skel
 
     # -- one pair in one mode
     def run(self, job, mode):
@@ -739,6 +759,9 @@ def main(argv=None):
     ap.add_argument("--tau", type=float, default=E.TAU, help="correctness radius, × sqrt(area) (default 0.25)")
     ap.add_argument("--disable", default="", help="comma-separated pruning tests to switch off")
     ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
+    ap.add_argument("--skeleton-cache", metavar="DIR",
+                    help="read/store the extracted skeletons in DIR (outside the repo) to speed up repeated runs; "
+                         "the measured preparation times then exclude the skeleton")
     ap.add_argument("--keep-composites", metavar="DIR", help="keep the composite meshes in DIR (outside the repo)")
     args = ap.parse_args(argv)
     args.data = os.path.abspath(args.data)
@@ -746,6 +769,12 @@ def main(argv=None):
     modes = [m for m in args.modes.split(",") if m]
     if not os.path.exists(os.path.join(args.data, "pairs.tsv")):
         ap.error("no pairs.tsv in %s" % args.data)
+    if args.skeleton_cache:
+        sc = os.path.abspath(args.skeleton_cache)
+        if sc == REPO or sc.startswith(REPO + os.sep):
+            ap.error("--skeleton-cache must be outside the repository")
+        os.makedirs(sc, exist_ok=True)
+        args.skeleton_cache = sc
     if args.keep_composites:
         kc = os.path.abspath(args.keep_composites)
         if kc == REPO or kc.startswith(REPO + os.sep):
@@ -768,7 +797,8 @@ def main(argv=None):
                 json.dump({"format": "symcorr.evaluate/1", "self_check": sc}, open(args.out_json, "w"), indent=1)
             return 0 if sc["ok"] else 1
         jobs = build_jobs(args.data, [c for c in args.categories.split(",") if c], args.quick)
-        log("evaluate: %d pairs × %d modes, data %s" % (len(jobs), len(modes), args.data))
+        log("evaluate: %d pairs × %d modes, data %s, symcorr module %s" % (
+            len(jobs), len(modes), args.data, os.path.dirname(symcorr.__file__)))
         rows = []
         for i, job in enumerate(jobs):
             for mode in modes:

@@ -59,27 +59,27 @@ def new_mesh_object(name, V, F=None, edges=None, collection=None):
     return obj
 
 
-def set_point_attribute(me, name, values, kind='FLOAT'):
-    """Create or replace a per-vertex attribute (``FLOAT``, ``INT`` or ``BOOLEAN``)."""
+_ATTRIBUTE_DTYPES = {'FLOAT': np.float32, 'INT': np.int32, 'BOOLEAN': bool}
+
+
+def set_attribute(me, name, values, kind='FLOAT', domain='POINT'):
+    """Create or replace an attribute (``FLOAT``, ``INT`` or ``BOOLEAN``) on ``POINT`` or ``EDGE``."""
     old = me.attributes.get(name)
     if old is not None:
         me.attributes.remove(old)
-    attr = me.attributes.new(name, kind, 'POINT')
-    field = "value"
-    dtype = {'FLOAT': np.float32, 'INT': np.int32, 'BOOLEAN': bool}[kind]
-    attr.data.foreach_set(field, np.asarray(values, dtype=dtype).ravel())
+    attr = me.attributes.new(name, kind, domain)
+    attr.data.foreach_set("value", np.asarray(values, dtype=_ATTRIBUTE_DTYPES[kind]).ravel())
     return attr
+
+
+def set_point_attribute(me, name, values, kind='FLOAT'):
+    """Per-vertex attribute (see ``set_attribute``)."""
+    return set_attribute(me, name, values, kind, 'POINT')
 
 
 def set_edge_attribute(me, name, values, kind='FLOAT'):
-    """Create or replace a per-edge attribute."""
-    old = me.attributes.get(name)
-    if old is not None:
-        me.attributes.remove(old)
-    attr = me.attributes.new(name, kind, 'EDGE')
-    dtype = {'FLOAT': np.float32, 'INT': np.int32, 'BOOLEAN': bool}[kind]
-    attr.data.foreach_set("value", np.asarray(values, dtype=dtype).ravel())
-    return attr
+    """Per-edge attribute (see ``set_attribute``)."""
+    return set_attribute(me, name, values, kind, 'EDGE')
 
 
 def get_attribute(me, name, domain='POINT'):
@@ -88,14 +88,9 @@ def get_attribute(me, name, domain='POINT'):
     if attr is None or attr.domain != domain:
         return None
     count = len(attr.data)
-    if attr.data_type == 'FLOAT':
-        out = np.empty(count, dtype=np.float32)
-    elif attr.data_type == 'INT':
-        out = np.empty(count, dtype=np.int32)
-    elif attr.data_type == 'BOOLEAN':
-        out = np.empty(count, dtype=bool)
-    else:
+    if attr.data_type not in _ATTRIBUTE_DTYPES:
         return None
+    out = np.empty(count, dtype=_ATTRIBUTE_DTYPES[attr.data_type])
     attr.data.foreach_get("value", out)
     return out
 

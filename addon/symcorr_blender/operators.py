@@ -336,11 +336,4 @@ classes = (SYMCORR_OT_extract_skeleton, SYMCORR_OT_update_skeleton, SYMCORR_OT_i
            SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_clear)
 
 
-def register():
-    for c in classes:
-        bpy.utils.register_class(c)
-
-
-def unregister():
-    for c in reversed(classes):
-        bpy.utils.unregister_class(c)
+register, unregister = bpy.utils.register_classes_factory(classes)

@@ -130,11 +130,4 @@ def _wrap(text, width):
 classes = (SYMCORR_UL_links, SYMCORR_PT_main)
 
 
-def register():
-    for c in classes:
-        bpy.utils.register_class(c)
-
-
-def unregister():
-    for c in reversed(classes):
-        bpy.utils.unregister_class(c)
+register, unregister = bpy.utils.register_classes_factory(classes)

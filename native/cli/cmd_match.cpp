@@ -30,6 +30,8 @@ const char* kHelp =
     "                               path_radius topology symmetry spatial orientation bound\n"
     "      --max-tree-nodes N       search node budget (default 300000)\n"
     "      --explain                per-stage counts and timings on stdout\n"
+    "      --check-pairs S:T[,S:T]  walk the search tree along this correspondence (feature ids) and\n"
+    "                               print, in search order, the first pruning test rejecting each pair\n"
     "  -v, --verbose                progress on stderr\n"
     "  -h, --help                   this help\n";
 
@@ -38,7 +40,8 @@ const char* kHelp =
 int cmd_match(int argc, char** argv) {
   return run_guarded("match", [&]() -> int {
     Args args(argc, argv, 2,
-              {"-o", "--output", "--source-skeleton", "--target-skeleton", "--mode", "--disable", "--max-tree-nodes"},
+              {"-o", "--output", "--source-skeleton", "--target-skeleton", "--mode", "--disable", "--max-tree-nodes",
+               "--check-pairs"},
               {"-h", "--help", "--explain", "-v", "--verbose", "--no-partial", "--no-orientation", "--no-symmetry",
                "--no-diagnosis"});
     if (args.has("-h") || args.has("--help")) {
@@ -113,6 +116,33 @@ int cmd_match(int argc, char** argv) {
                 << r.sa.icd << "\n";
       for (const auto& m : r.messages) std::cout << "note: " << m << "\n";
       std::cout << "timings:\n" << format_timings(r.timings);
+    }
+    if (args.has("--check-pairs")) {
+      std::vector<std::pair<int, int>> pairs;
+      std::string list = args.get("--check-pairs") + ",";
+      for (size_t pos = 0, next; (next = list.find(',', pos)) != std::string::npos; pos = next + 1) {
+        const std::string item = list.substr(pos, next - pos);
+        if (item.empty()) continue;
+        const size_t colon = item.find(':');
+        if (colon == std::string::npos) throw UsageError("--check-pairs expects S:T items, got '" + item + "'");
+        try {
+          pairs.push_back({std::stoi(item.substr(0, colon)), std::stoi(item.substr(colon + 1))});
+        } catch (const std::exception&) {
+          throw UsageError("--check-pairs: '" + item + "' is not S:T with integer feature ids");
+        }
+      }
+      SearchOptions so = opt.search;
+      so.mode = opt.mode;
+      const auto verdicts = explain_correspondence(P, Q, pairs, so);
+      std::cout << "check-pairs (search order):\n";
+      for (const auto& v : verdicts)
+        std::cout << "  level " << v.level << ": " << v.source << " -> " << v.target << "  "
+                  << (v.failed_test < 0 ? "passes" : std::string("rejected by ") +
+                                                         prune_test_name(static_cast<PruneTest>(v.failed_test)))
+                  << "  (centricity " << P.centricity[v.source] << " / " << Q.centricity[v.target] << ", trunk "
+                  << P.trunk[v.source] << " / " << Q.trunk[v.target] << ", part share " << P.part_share[v.source]
+                  << " / " << Q.part_share[v.target] << ")\n";
+      if (pairs.size() >= 2) std::cout << "  ICD " << icd_normalized(*P.ic, *Q.ic, pairs) << "\n";
     }
     return kOk;
   });

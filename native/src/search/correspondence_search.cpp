@@ -60,12 +60,16 @@ struct Searcher {
   bool enabled(PruneTest t) const { return ctx.opt.enabled[static_cast<int>(t)]; }
 
   bool passes(int p, int q) {
+    const int t = first_failure(p, q);
+    if (t >= 0) ++res.stats.pruned[t];
+    return t < 0;
+  }
+
+  // The first pruning test that rejects (p, q) as the next pair, or -1.
+  int first_failure(int p, int q) const {
     using T = PruneTest;
     const bool thesis = ctx.opt.mode == MatchMode::Thesis;
-    auto fail = [&](T t) {
-      ++res.stats.pruned[static_cast<int>(t)];
-      return false;
-    };
+    auto fail = [](T t) { return static_cast<int>(t); };
     if (ctx.opt.match_kinds && enabled(T::Kind) && !detail::test_kind(ctx, p, q)) return fail(T::Kind);
     if (enabled(T::Centricity) && !detail::test_centricity(ctx, p, q)) return fail(T::Centricity);
     if (thesis && enabled(T::TrunkDistance) && !detail::test_trunk_distance(ctx, p, q)) return fail(T::TrunkDistance);
@@ -75,7 +79,7 @@ struct Searcher {
     if (thesis && enabled(T::Symmetry) && !detail::test_symmetry(ctx, p, q)) return fail(T::Symmetry);
     if (enabled(T::Spatial) && !detail::test_spatial(ctx, p, q)) return fail(T::Spatial);
     if (thesis && enabled(T::Orientation) && !detail::test_orientation(ctx, p, q)) return fail(T::Orientation);
-    return true;
+    return -1;
   }
 
   void leaf() {
@@ -132,6 +136,31 @@ struct Searcher {
 };
 
 }  // namespace
+
+std::vector<PairVerdict> explain_correspondence(const PreparedShape& P, const PreparedShape& Q,
+                                                const std::vector<std::pair<int, int>>& pairs,
+                                                const SearchOptions& o) {
+  Searcher s(P, Q, o);
+  const std::vector<int> order = search_order(P, o.mode);
+  std::vector<int> level_of(P.n_features(), -1), target_of(P.n_features(), -1);
+  for (size_t k = 0; k < order.size(); ++k) level_of[order[k]] = static_cast<int>(k);
+  std::vector<bool> q_used(Q.n_features(), false);
+  for (const auto& [p, q] : pairs) {
+    if (p < 0 || p >= P.n_features() || q < 0 || q >= Q.n_features() || target_of[p] >= 0 || q_used[q]) continue;
+    target_of[p] = q;
+    q_used[q] = true;
+  }
+  std::vector<PairVerdict> out;
+  for (int p : order) {
+    const int q = target_of[p];
+    if (q < 0) continue;
+    out.push_back({p, q, level_of[p], s.first_failure(p, q)});
+    s.ctx.match_of_p[p] = q;
+    s.ctx.match_of_q[q] = p;
+    s.ctx.matched.push_back({p, q});
+  }
+  return out;
+}
 
 SearchResult correspondence_search(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) {
   Searcher s(P, Q, o);

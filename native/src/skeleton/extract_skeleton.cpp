@@ -1,6 +1,7 @@
 #include "symcorr/skeleton/extract_skeleton.h"
 
 #include <algorithm>
+#include <functional>
 #include <limits>
 #include <map>
 #include <numeric>
@@ -82,16 +83,59 @@ std::vector<ProxyPiece> level_set_pieces(const TriangleMesh& sub, const Skeleton
   return pieces;
 }
 
+// Progress of the whole extraction, reported as stage "skeleton". Values are
+// clamped to [0, 1] and only passed on when they grow by at least `kStep` (or
+// reach 1), so the callback sees a strictly increasing sequence, even when a
+// component is retried on a level-set proxy.
+class ProgressMeter {
+ public:
+  explicit ProgressMeter(const ProgressCallback& cb) : cb_(cb) {}
+  void report(double f) {
+    if (!cb_) return;
+    f = std::clamp(f, 0.0, 1.0);
+    if (started_ && !(f >= last_ + kStep || (f == 1.0 && last_ < 1.0))) return;
+    started_ = true;
+    last_ = f;
+    cb_("skeleton", f);
+  }
+  // Reporter for the sub-range [a, b] of the whole extraction (empty when no callback is set).
+  std::function<void(double)> range(double a, double b) {
+    if (!cb_) return {};
+    return [this, a, b](double f) { report(a + (b - a) * std::clamp(f, 0.0, 1.0)); };
+  }
+
+ private:
+  static constexpr double kStep = 0.005;
+  const ProgressCallback& cb_;
+  bool started_ = false;
+  double last_ = 0.0;
+};
+
+// Shares of one component's progress range: proxy, then the pieces (decimation,
+// then contraction), then clean-up. Shares of the whole run: the components
+// (in proportion to their face counts), then joining and the map refinement.
+constexpr double kProxyShare = 0.1, kCleanupShare = 0.05, kDecimateShareOfPiece = 0.4;
+constexpr double kComponentsShare = 0.95, kJoinShare = 0.02;
+
 // Skeleton of one proxy piece; vertex_node is sized to the whole input mesh (-1 elsewhere).
+// `progress` (may be empty) gets the piece's own progress in [0, 1].
 Skeleton skeletonize_piece(const ProxyPiece& piece, const std::vector<int>& sub_to_global,
                            const TriangleMesh& mesh, int component, const SkeletonOptions& opt,
-                           StageTimings& timings, int& proxy_vertices) {
+                           StageTimings& timings, int& proxy_vertices,
+                           const std::function<void(double)>& progress) {
+  std::function<void(double)> dec_progress, mcf_progress;
+  if (progress) {
+    dec_progress = [&progress](double f) { progress(kDecimateShareOfPiece * f); };
+    mcf_progress = [&progress](double f) { progress(kDecimateShareOfPiece + (1.0 - kDecimateShareOfPiece) * f); };
+  }
   ScopedStageTimer t_dec(timings, "decimate");
-  const DecimatedMesh dec = decimate_tracked(piece.mesh, opt.proxy_target_vertices, opt.decimation_max_aspect);
+  const DecimatedMesh dec =
+      decimate_tracked(piece.mesh, opt.proxy_target_vertices, opt.decimation_max_aspect, dec_progress);
   t_dec.stop();
+  if (dec_progress) dec_progress(1.0);
   proxy_vertices += dec.mesh.n_vertices();
   ScopedStageTimer t_mcf(timings, "contract");
-  const RawSkeleton raw = mean_curvature_skeleton(dec.mesh, opt.mcf);
+  const RawSkeleton raw = mean_curvature_skeleton(dec.mesh, opt.mcf, mcf_progress);
   t_mcf.stop();
 
   ScopedStageTimer t_map(timings, "map_vertices");
@@ -223,17 +267,32 @@ SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions&
   Skeleton all;
   all.vertex_node.assign(mesh.n_vertices(), -1);
   std::string first_error;
-  int done = 0;
+  auto absorbed = [&](int c) { return c != largest && comp_area[c] < opt.min_component_area_ratio * total_area; };
+  // Progress range of each component: proportional to its face count.
+  ProgressMeter meter(opt.progress);
+  meter.report(0.0);
+  std::vector<double> range_start(comps.count + 1, 0.0);
+  {
+    double skeletonized_faces = 0.0;
+    for (int c = 0; c < comps.count; ++c)
+      if (!absorbed(c)) skeletonized_faces += static_cast<double>(comp_faces[c].size());
+    for (int c = 0; c < comps.count; ++c)
+      range_start[c + 1] = range_start[c] + (absorbed(c) || skeletonized_faces <= 0
+                                                 ? 0.0
+                                                 : kComponentsShare * comp_faces[c].size() / skeletonized_faces);
+  }
   for (int c = 0; c < comps.count; ++c) {
     ComponentReport rep;
     rep.faces = static_cast<int>(comp_faces[c].size());
     rep.area = comp_area[c];
-    if (c != largest && comp_area[c] < opt.min_component_area_ratio * total_area) {
+    if (absorbed(c)) {
       rep.proxy = "absorbed";
       res.components.push_back(rep);
       continue;
     }
-    report_progress(opt.progress, "skeleton", double(done) / comps.count);
+    const double c0 = range_start[c], c1 = range_start[c + 1];
+    auto component_progress = [&](double f) { meter.report(c0 + (c1 - c0) * f); };
+    component_progress(0.0);
     ScopedStageTimer t_proxy(res.timings, "proxy");
     std::vector<int> sub_to_global;
     const TriangleMesh sub = extract_submesh(mesh, comp_faces[c], sub_to_global);
@@ -270,10 +329,19 @@ SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions&
           res.messages.push_back("component " + std::to_string(c) + ": level-set remeshed (" +
                                  std::to_string(pieces.size()) + " closed piece(s))");
         }
+        component_progress(kProxyShare);
         rep.proxy_vertices = 0;
-        for (const auto& p : pieces)
-          piece_skeletons.push_back(
-              skeletonize_piece(p, sub_to_global, mesh, c, opt, res.timings, rep.proxy_vertices));
+        // The pieces share the component's range between proxy and clean-up by their vertex counts.
+        double piece_vertices = 0.0, before = 0.0;
+        for (const auto& p : pieces) piece_vertices += p.mesh.n_vertices();
+        for (const auto& p : pieces) {
+          const double share = (1.0 - kProxyShare - kCleanupShare) / std::max(1.0, piece_vertices);
+          const double a = kProxyShare + share * before, b = a + share * p.mesh.n_vertices();
+          before += p.mesh.n_vertices();
+          piece_skeletons.push_back(skeletonize_piece(p, sub_to_global, mesh, c, opt, res.timings,
+                                                      rep.proxy_vertices, meter.range(c0 + (c1 - c0) * a,
+                                                                                      c0 + (c1 - c0) * b)));
+        }
       } catch (const Error& e) {
         piece_skeletons.clear();
         if (first_error.empty()) first_error = e.what();
@@ -292,8 +360,8 @@ SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions&
       append_skeleton(all, ps);
     }
     t_clean.stop();
+    component_progress(1.0);
     res.components.push_back(rep);
-    ++done;
   }
   if (all.n_nodes() == 0)
     throw TopologyError("no component of the mesh could be skeletonized" +
@@ -311,11 +379,12 @@ SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions&
     if (all.vertex_node[v] < 0) all.vertex_node[v] = nodes.nearest(mesh.V.row(v).transpose());
   normalize_skeleton(all);
   t_join.stop();
+  meter.report(kComponentsShare + kJoinShare);
   ScopedStageTimer t_refine(res.timings, "refine_map");
   refine_vertex_node_map(all, mesh);
   update_node_radii(all, mesh);
   t_refine.stop();
-  report_progress(opt.progress, "skeleton", 1.0);
+  meter.report(1.0);
   res.skeleton = std::move(all);
   return res;
 }

@@ -3,9 +3,10 @@
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
 #include <CGAL/Polygon_mesh_processing/triangulate_hole.h>
 
-#include <map>
-#include <set>
-#include <tuple>
+#include <algorithm>
+#include <array>
+#include <utility>
+#include <vector>
 
 namespace symcorr {
 
@@ -13,33 +14,38 @@ HoleFillResult fill_holes(const TriangleMesh& mesh, int max_loop_edges) {
   using K = CGAL::Exact_predicates_inexact_constructions_kernel;
   HoleFillResult res;
   res.mesh = mesh;
-  // Directed half-edges of faces; a boundary half-edge has no twin.
-  std::set<std::pair<int, int>> half;
+  // Directed half-edges of faces (sorted); a boundary half-edge has no twin.
+  std::vector<std::pair<int, int>> half;
+  half.reserve(3 * static_cast<size_t>(mesh.n_faces()));
   for (int f = 0; f < mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) half.insert({mesh.F(f, k), mesh.F(f, (k + 1) % 3)});
+    for (int k = 0; k < 3; ++k) half.push_back({mesh.F(f, k), mesh.F(f, (k + 1) % 3)});
+  std::sort(half.begin(), half.end());
+  half.erase(std::unique(half.begin(), half.end()), half.end());
+  auto has_half = [&](int a, int b) { return std::binary_search(half.begin(), half.end(), std::make_pair(a, b)); };
   // Hole loop edges run opposite to the face edges: face a->b without b->a gives hole edge b->a.
-  std::map<int, int> next;
+  const int nv = mesh.n_vertices();
+  std::vector<int> next(nv, -1);
   bool pinched = false;
   for (const auto& h : half)
-    if (!half.count({h.second, h.first})) {
-      if (next.count(h.second)) pinched = true;
+    if (!has_half(h.second, h.first)) {
+      if (next[h.second] >= 0) pinched = true;
       next[h.second] = h.first;
     }
   if (pinched) return res;
+  // Loops in the order of their smallest start vertex.
   std::vector<std::vector<int>> loops;
-  std::set<int> visited;
-  for (const auto& kv : next) {
-    if (visited.count(kv.first)) continue;
+  std::vector<bool> visited(nv, false);
+  for (int start = 0; start < nv; ++start) {
+    if (next[start] < 0 || visited[start]) continue;
     std::vector<int> loop;
-    int v = kv.first;
-    while (!visited.count(v)) {
-      visited.insert(v);
+    int v = start;
+    while (!visited[v]) {
+      visited[v] = true;
       loop.push_back(v);
-      auto it = next.find(v);
-      if (it == next.end()) return res;  // open chain: broken boundary
-      v = it->second;
+      if (next[v] < 0) return res;  // open chain: broken boundary
+      v = next[v];
     }
-    if (v != kv.first) return res;
+    if (v != start) return res;
     loops.push_back(loop);
   }
   std::vector<std::array<int, 3>> patch_all;

@@ -46,8 +46,18 @@ std::vector<int> skeleton_degrees(const Skeleton& skel) {
   return deg;
 }
 
+std::vector<int> skeleton_branch_degrees(const Skeleton& skel) {
+  std::vector<int> deg(skel.n_nodes(), 0);
+  for (size_t e = 0; e < skel.edges.size(); ++e) {
+    if (e < skel.edge_is_joint.size() && skel.edge_is_joint[e]) continue;
+    ++deg[skel.edges[e][0]];
+    ++deg[skel.edges[e][1]];
+  }
+  return deg;
+}
+
 void update_node_kinds(Skeleton& skel) {
-  const auto deg = skeleton_degrees(skel);
+  const auto deg = skeleton_branch_degrees(skel);
   skel.kind.resize(skel.n_nodes());
   for (int i = 0; i < skel.n_nodes(); ++i)
     skel.kind[i] = deg[i] <= 1 ? NodeKind::End : (deg[i] == 2 ? NodeKind::Regular : NodeKind::Junction);

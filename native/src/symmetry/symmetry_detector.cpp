@@ -6,6 +6,8 @@
 #include <map>
 #include <numeric>
 #include <set>
+#include <cstdio>
+#include <cstdlib>
 
 namespace symcorr {
 namespace {
@@ -159,10 +161,25 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
     info.link_pairs.insert(info.link_pairs.end(), pairs_at[j].begin(), pairs_at[j].end());
   }
 
-  // 2. Symmetry axes from central links.
+  // 2. Symmetry axes from central links. A link that is itself one of a symmetric pair (an arm,
+  // paired with the other arm at the shoulders) lies on one side of the symmetry: it may collect
+  // votes at its other end (the fingers of a hand vote for the arm), but it is not an axis.
+  if (std::getenv("SYMCORR_DEBUG_SYM")) {
+    for (const auto& p : info.link_pairs)
+      fprintf(stderr, "pair at %d: links %d(%d-%d, len %.3f) %d(%d-%d, len %.3f) score %.2f\n", p.junction, p.link_a,
+              info.links[p.link_a].from, info.links[p.link_a].to, info.links[p.link_a].length, p.link_b,
+              info.links[p.link_b].from, info.links[p.link_b].to, info.links[p.link_b].length, p.score);
+    for (size_t l = 0; l < info.links.size(); ++l)
+      if (info.links[l].central())
+        fprintf(stderr, "central link %zu: %d-%d len %.3f vote %.2f\n", l, info.links[l].from, info.links[l].to,
+                info.links[l].length, info.link_score[l]);
+  }
+  std::vector<bool> paired_link(info.links.size(), false);
+  for (const auto& p : info.link_pairs) paired_link[p.link_a] = paired_link[p.link_b] = true;
   std::vector<int> central;
   for (size_t l = 0; l < info.links.size(); ++l) {
     const auto& L = info.links[l];
+    if (o.axes_avoid_paired_links && paired_link[l]) continue;
     if (L.central() && deg[L.from] >= 3 && deg[L.to] >= 3 && info.link_score[l] >= o.axis_threshold)
       central.push_back(static_cast<int>(l));
   }
@@ -210,9 +227,16 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
   std::vector<bool> on_axis(n, false);
   for (const auto& a : info.axes)
     for (int v : a) on_axis[v] = true;
+  // Junctions on (or at the far end of) a symmetric link of another junction: the hand at the end
+  // of an arm. Their own symmetric links (the fingers) are paired by the recursion below.
+  std::vector<bool> on_symmetric_link(n, false);
+  for (const auto& p : info.link_pairs)
+    for (int l : {p.link_a, p.link_b})
+      for (int v : info.links[l].nodes)
+        if (v != p.junction) on_symmetric_link[v] = true;
   for (int j = 0; j < n; ++j)
-    if (!pairs_at[j].empty() && !on_axis[j] && deg[j] >= 3) {
-      // Single-node axis, unless the junction sits on a symmetric link of another junction.
+    if (!pairs_at[j].empty() && !on_axis[j] && deg[j] >= 3 && !on_symmetric_link[j]) {
+      // Single-node axis (a star), unless the junction sits on a symmetric link of another junction.
       info.axes.push_back({j});
       on_axis[j] = true;
     }

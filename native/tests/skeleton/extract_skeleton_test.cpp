@@ -211,3 +211,42 @@ TEST(ExtractSkeletonTest, flattened_component_gives_result_or_clear_error) {
     SUCCEED() << e.what();
   }
 }
+
+TEST(ExtractSkeletonTest, one_component_reports_progress_within_the_stages) {
+  // One component: progress must move during proxy, decimation, contraction and clean-up,
+  // not only at the start and the end.
+  const TriangleMesh m = make_quadruped();
+  ASSERT_GT(m.n_vertices(), 3000);  // decimated
+  std::vector<std::pair<std::string, double>> seen;
+  SkeletonOptions opt;
+  opt.progress = [&](const std::string& stage, double f) { seen.push_back({stage, f}); };
+  const SkeletonResult r = extract_skeleton(m, opt);
+  ASSERT_EQ(r.components.size(), 1u);
+  ASSERT_FALSE(seen.empty());
+  EXPECT_EQ(seen.front().second, 0.0);
+  EXPECT_EQ(seen.back().second, 1.0);
+  int inside = 0;
+  for (size_t i = 0; i < seen.size(); ++i) {
+    EXPECT_EQ(seen[i].first, "skeleton");
+    EXPECT_GE(seen[i].second, 0.0);
+    EXPECT_LE(seen[i].second, 1.0);
+    if (i > 0) EXPECT_GT(seen[i].second, seen[i - 1].second) << "call " << i;  // strictly increasing
+    inside += seen[i].second > 0.15 && seen[i].second < 0.9;
+  }
+  EXPECT_GE(seen.size(), 10u);
+  EXPECT_GE(inside, 5);
+}
+
+TEST(ExtractSkeletonTest, exception_of_the_progress_callback_is_not_a_skeleton_failure) {
+  // A callback that aborts (e.g. a cancelled UI job) must stop the extraction with its own
+  // exception, not be taken for a contraction failure and retried on a level-set proxy.
+  struct Cancelled {};
+  SkeletonOptions opt;
+  int calls = 0;
+  opt.progress = [&](const std::string&, double f) {
+    ++calls;
+    if (f > 0.6) throw Cancelled{};  // inside the contraction
+  };
+  EXPECT_THROW(extract_skeleton(make_quadruped(), opt), Cancelled);
+  EXPECT_GT(calls, 1);
+}

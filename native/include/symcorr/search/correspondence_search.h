@@ -92,6 +92,22 @@ struct SearchResult {
 /// \brief Run the combinatorial search between prepared shapes `P` (source) and `Q` (target).
 SearchResult correspondence_search(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& options = {});
 
+/// Verdict on one pair of a given correspondence (`explain_correspondence`).
+struct PairVerdict {
+  int source = -1;        ///< source feature
+  int target = -1;        ///< target feature
+  int level = -1;         ///< position of `source` in the search order
+  int failed_test = -1;   ///< first test that rejects the pair (a `PruneTest` value), -1 if it passes
+};
+
+/// \brief Walk the search tree along a given correspondence (pairs in any order): every pair is
+/// tested, in search order, against the pairs before it, as the search would test it, and
+/// kept afterwards whatever the verdict. A debugging aid: says why a known correspondence is
+/// not among the candidates. Pairs with out-of-range or repeated features are ignored.
+std::vector<PairVerdict> explain_correspondence(const PreparedShape& P, const PreparedShape& Q,
+                                                const std::vector<std::pair<int, int>>& pairs,
+                                                const SearchOptions& options = {});
+
 /// Search order of the source features for `mode` (see the file comment).
 std::vector<int> search_order(const PreparedShape& P, MatchMode mode);
 

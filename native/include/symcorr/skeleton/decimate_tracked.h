@@ -3,6 +3,7 @@
 /// \brief Quadric edge-collapse decimation that remembers where every input vertex went.
 /// \ingroup skeleton
 
+#include <functional>
 #include <vector>
 
 #include "symcorr/core/mesh.h"
@@ -23,7 +24,19 @@ struct DecimatedMesh {
 /// `max_aspect_ratio` are refused (0 = no limit): the contraction behaves
 /// badly on slivers (a symmetric shape then gets an asymmetric skeleton).
 /// Meshes already at or below the target are returned unchanged (identity map).
+/// The decisions are those of OpenMesh's `DecimaterT` with the Quadric,
+/// AspectRatio and NormalFlipping (60°) modules, but the quadric error is
+/// evaluated first and the expensive tests only for the best candidates, which
+/// gives the same collapses several times faster (see the .cpp).
+/// `progress`, when set, receives the fraction of collapses done (non-decreasing, ≤ 1).
 /// \throw TopologyError when the mesh is not manifold (cannot be built in OpenMesh).
-DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices, double max_aspect_ratio = 5.0);
+DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices, double max_aspect_ratio = 5.0,
+                               const std::function<void(double)>& progress = {});
+
+/// \brief The same decimation through OpenMesh's `DecimaterT` itself (the
+/// implementation `decimate_tracked` replaced). Slower; its output is identical.
+/// Kept as the reference for tests and benchmarks.
+DecimatedMesh decimate_tracked_reference(const TriangleMesh& mesh, int target_vertices,
+                                         double max_aspect_ratio = 5.0);
 
 }  // namespace symcorr

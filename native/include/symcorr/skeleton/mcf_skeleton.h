@@ -7,6 +7,7 @@
 /// package (GPL); everything else sees plain arrays.
 
 #include <array>
+#include <functional>
 #include <vector>
 
 #include "symcorr/core/mesh.h"
@@ -32,9 +33,16 @@ struct RawSkeleton {
 };
 
 /// \brief Skeletonize a closed, single-component, manifold triangle mesh.
+/// The contraction runs iteration by iteration (the same steps as CGAL's
+/// `contract_until_convergence`); after each iteration `progress`, when set,
+/// receives an estimate in [0, 1]: the larger of iterations / `max_iterations`
+/// and the progress of log(area change) from the first iteration's change to the
+/// convergence threshold (`area_variation_factor`). The values increase strictly.
+/// An exception thrown by `progress` stops the contraction and is rethrown unchanged.
 /// \pre `mesh` is closed, edge-manifold, consistently oriented, one component.
 /// \throw TopologyError when the precondition does not hold (checked: CGAL
 /// itself would crash), SolverError when CGAL fails.
-RawSkeleton mean_curvature_skeleton(const TriangleMesh& mesh, const McfOptions& options = {});
+RawSkeleton mean_curvature_skeleton(const TriangleMesh& mesh, const McfOptions& options = {},
+                                    const std::function<void(double)>& progress = {});
 
 }  // namespace symcorr

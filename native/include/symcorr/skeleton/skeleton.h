@@ -5,7 +5,8 @@
 ///
 /// A skeleton is an undirected graph embedded in 3D. Each node carries a
 /// position, a radius (local breadth of the shape: mean distance from the node
-/// to the surface vertices mapped to it) and a kind derived from its degree.
+/// to the surface vertices mapped to it) and a kind derived from its branch
+/// degree (joint edges between components do not count).
 /// Loops are allowed (a genus-g shape has g independent cycles). Every input
 /// vertex (file order) is mapped to one node.
 
@@ -18,11 +19,14 @@
 
 namespace symcorr {
 
-/// Node kind, from the node degree.
+/// Node kind, from the node's branch degree: its edges that are not joint
+/// edges (`Skeleton::edge_is_joint`). A joint edge links two components' skeletons;
+/// it is not a branch of the shape, so it never turns an end into a regular node
+/// or a regular node into a junction.
 enum class NodeKind {
-  End,       ///< degree 1 (or an isolated node, degree 0)
-  Junction,  ///< degree >= 3
-  Regular    ///< degree 2
+  End,       ///< branch degree 1 (or 0: an isolated node, or a node with joint edges only)
+  Junction,  ///< branch degree >= 3
+  Regular    ///< branch degree 2
 };
 
 /// "end" | "junction" | "regular".
@@ -47,10 +51,14 @@ struct Skeleton {
 /// Adjacency lists of the skeleton graph (sorted neighbour ids).
 std::vector<std::vector<int>> skeleton_adjacency(const Skeleton& skel);
 
-/// Node degrees.
+/// Node degrees in the whole graph (joint edges included).
 std::vector<int> skeleton_degrees(const Skeleton& skel);
 
-/// Recompute `kind` from the degrees: 0 or 1 = End, 2 = Regular, >= 3 = Junction.
+/// Branch degrees: node degrees without the joint edges (`edge_is_joint`).
+std::vector<int> skeleton_branch_degrees(const Skeleton& skel);
+
+/// Recompute `kind` from the branch degrees (joint edges not counted):
+/// 0 or 1 = End, 2 = Regular, >= 3 = Junction.
 void update_node_kinds(Skeleton& skel);
 
 /// Number of independent cycles of the graph (E - N + connected components).
