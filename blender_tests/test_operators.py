@@ -9,7 +9,7 @@ import pytest
 from conftest import add_shape, select, shape_arrays
 
 OPERATORS = ["extract_skeleton", "update_skeleton", "import_skeleton", "export_skeleton", "show_structure",
-             "match_selected", "draw_links", "inspect_link", "clear"]
+             "match_selected", "draw_links", "inspect_link", "transfer", "clear"]
 
 
 def op(name):
@@ -338,3 +338,41 @@ def test_save_and_reload_keep_results(addon, tmp_path):
     select([bpy.data.objects["A"], b], b)
     assert op("match_selected")() == {"FINISHED"}
     assert json.loads(b["symcorr_match"])["matches"] == json.loads(text)["matches"]
+
+
+def test_transfer_skin_weights_and_attributes(addon):
+    """Identical shapes, one moved and turned: weights and attributes arrive on the same vertices."""
+    import bpy
+    from symcorr_blender import mesh_data
+
+    a, b = _match_pair(translate=True)
+    V = np.array([v.co[:] for v in a.data.vertices])
+    left = a.vertex_groups.new(name="left")  # the +y half (the quadruped is mirror-symmetric about y = 0)
+    left.add([int(i) for i in np.flatnonzero(V[:, 1] > 0.05)], 1.0, 'REPLACE')
+    head = a.vertex_groups.new(name="head")
+    head.add([int(i) for i in np.flatnonzero(V[:, 0] > 0.8)], 0.5, 'REPLACE')
+    mesh_data.set_point_attribute(a.data, "height", V[:, 2])
+    select([a, b], b)
+    assert op("transfer")() == {"FINISHED"}
+    W = np.array([v.co[:] for v in b.data.vertices])  # b's local coordinates equal a's (same mesh)
+    got_left = np.zeros(len(W))
+    got_head = np.zeros(len(W))
+    for v in b.data.vertices:
+        for g in v.groups:
+            if b.vertex_groups[g.group].name == "left":
+                got_left[v.index] = g.weight
+            if b.vertex_groups[g.group].name == "head":
+                got_head[v.index] = g.weight
+    assert np.mean(got_left == (W[:, 1] > 0.05)) > 0.97  # left stays left: no mirror flip
+    assert np.mean(np.isclose(got_head, np.where(W[:, 0] > 0.8, 0.5, 0.0))) > 0.97
+    height = np.array([d.value for d in b.data.attributes["height"].data])
+    assert np.median(np.abs(height - W[:, 2])) < 0.01
+    assert "2 vertex groups, 1 attributes" in bpy.context.scene.symcorr.last_message
+
+
+def test_transfer_needs_a_match(addon):
+    a = add_shape("quadruped", "A")
+    b = add_shape("quadruped", "B")
+    select([a, b], b)
+    with pytest.raises(RuntimeError, match="no stored match"):
+        op("transfer")()

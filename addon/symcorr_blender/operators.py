@@ -8,10 +8,11 @@ import time
 import traceback
 
 import bpy
-from bpy.props import IntProperty, StringProperty
+import numpy as np
+from bpy.props import BoolProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
-from . import display, engine, inspection, links, mesh_data, native, skeleton_object, structure
+from . import display, engine, inspection, links, mesh_data, native, skeleton_object, structure, transfer
 
 
 def is_user_mesh(obj):
@@ -318,6 +319,35 @@ class SYMCORR_OT_inspect_link(GuardedOperator, bpy.types.Operator):
         return inspection.describe(obj, index)
 
 
+class SYMCORR_OT_transfer(GuardedOperator, bpy.types.Operator):
+    """Copy vertex groups (skin weights) and point attributes from the source to the target (active)
+    through the stored match"""
+
+    bl_idname = "symcorr.transfer"
+    bl_label = "Transfer to Target"
+
+    vertex_groups: BoolProperty(name="Vertex groups", default=True, description="Skin weights and other groups")
+    attributes: BoolProperty(name="Attributes", default=True, description="Generic per-vertex attributes")
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.selected_objects)
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        source, target = selected_pair(context)
+        result = links.stored_result(source, target)
+        if result is None:
+            raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}': run Match Selected")
+        vmap, residual = transfer.vertex_map(engine.module(), source, target, result)
+        groups = transfer.transfer_vertex_groups(source, target, vmap) if self.vertex_groups else []
+        attrs = transfer.transfer_attributes(source, target, vmap) if self.attributes else []
+        if not groups and not attrs:
+            return f"'{source.name}' has no vertex groups or attributes to transfer"
+        return (f"{source.name} → {target.name}: {len(groups)} vertex groups, {len(attrs)} attributes "
+                f"(landmarks: {len(result['matches'])}, median residual {float(np.median(residual)):.3f})")
+
+
 class SYMCORR_OT_clear(GuardedOperator, bpy.types.Operator):
     """Delete everything the add-on drew (structure, links, highlight); skeletons and results stay"""
 
@@ -333,7 +363,7 @@ class SYMCORR_OT_clear(GuardedOperator, bpy.types.Operator):
 
 classes = (SYMCORR_OT_extract_skeleton, SYMCORR_OT_update_skeleton, SYMCORR_OT_import_skeleton,
            SYMCORR_OT_export_skeleton, SYMCORR_OT_show_structure, SYMCORR_OT_match_selected,
-           SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_clear)
+           SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_transfer, SYMCORR_OT_clear)
 
 
 register, unregister = bpy.utils.register_classes_factory(classes)

@@ -89,6 +89,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
         row = box.row(align=True)
         row.operator("symcorr.draw_links")
         row.operator("symcorr.clear", text="Clear")
+        box.operator("symcorr.transfer", text="Transfer Weights & Attributes", icon='MOD_DATA_TRANSFER')
 
         links_obj = _links_object(context)
         if links_obj is not None and len(links_obj.symcorr_links):

@@ -63,6 +63,7 @@ def steps():
         ("export_skeleton", ["A"], "A", {"filepath": path}),
         ("import_skeleton", ["B"], "B", {"filepath": path}),
         ("update_skeleton", ["A"], "A", {}),
+        ("transfer", ["A", "B"], "B", {}),
     ]
     report = {}
     for name, sel, active, kw in plan:

@@ -9,4 +9,5 @@ PYBIND11_MODULE(_native, m) {
   symcorr::python::bind_geodesics(m);
   symcorr::python::bind_match(m);
   symcorr::python::bind_shapes(m);
+  symcorr::python::bind_transfer(m);
 }

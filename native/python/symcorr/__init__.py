@@ -21,6 +21,7 @@ from ._native import (  # noqa: F401
     TopologyError,
     extract_skeleton,
     icd,
+    landmark_map,
     make_shape,
     read_mesh,
     read_skeleton,

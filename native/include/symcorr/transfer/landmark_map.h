@@ -1,0 +1,40 @@
+#pragma once
+/// \file landmark_map.h
+/// \brief Dense vertex map between two meshes from a few corresponding
+/// landmark vertices (the matched feature nodes' surface vertices).
+///
+/// Each vertex gets a descriptor: its heat-method geodesic distances to the
+/// landmarks of its mesh, divided by sqrt(area) of that mesh. A target vertex
+/// maps to the source vertex with the nearest descriptor (k-d tree, nanoflann).
+/// With landmarks spread over the shape (ends and junctions on both sides of a
+/// symmetric body) the descriptor tells left from right and limb from limb;
+/// it is what the Blender add-on uses to transfer attributes and skin weights.
+/// Not part of the thesis.
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "symcorr/core/mesh.h"
+
+namespace symcorr {
+
+/// Options of `landmark_vertex_map`.
+struct LandmarkMapOptions {
+  int min_landmarks = 3;  ///< fewer landmark pairs cannot place a vertex: InvalidInputError
+};
+
+/// Result of `landmark_vertex_map`.
+struct LandmarkMap {
+  Eigen::VectorXi source_vertex;  ///< #V_target: source vertex of each target vertex
+  Eigen::VectorXd residual;       ///< #V_target: descriptor distance (0 = exact, in sqrt(area) units)
+};
+
+/// \brief Map every target vertex to a source vertex.
+/// @param pairs  (source vertex, target vertex) landmark pairs; duplicates are dropped.
+/// \throw InvalidInputError for fewer than `min_landmarks` pairs or out-of-range vertices.
+LandmarkMap landmark_vertex_map(const TriangleMesh& source, const TriangleMesh& target,
+                                const std::vector<std::pair<int, int>>& pairs,
+                                const LandmarkMapOptions& options = {});
+
+}  // namespace symcorr

@@ -1,0 +1,80 @@
+#include "symcorr/transfer/landmark_map.h"
+
+#include <gtest/gtest.h>
+
+#include "symcorr/core/exceptions.h"
+#include "symcorr/shapes/procedural.h"
+
+namespace symcorr {
+namespace {
+
+ShapeOptions coarse() {
+  ShapeOptions o;
+  o.voxel_size = 0.035;
+  return o;
+}
+
+/// Vertices nearest to a few well-spread points (feet, head, hands) as landmarks.
+std::vector<int> spread_vertices(const TriangleMesh& m, int k) {
+  std::vector<int> picked = {0};
+  Eigen::VectorXd dmin = (m.V.rowwise() - m.V.row(0)).rowwise().norm();
+  while (static_cast<int>(picked.size()) < k) {
+    Eigen::Index far = 0;
+    dmin.maxCoeff(&far);
+    picked.push_back(static_cast<int>(far));
+    dmin = dmin.cwiseMin((m.V.rowwise() - m.V.row(far)).rowwise().norm());
+  }
+  return picked;
+}
+
+TEST(LandmarkMap, IdenticalMeshesMapVerticesToThemselves) {
+  const TriangleMesh m = make_humanoid(coarse());
+  std::vector<std::pair<int, int>> pairs;
+  for (int v : spread_vertices(m, 8)) pairs.push_back({v, v});
+  const LandmarkMap map = landmark_vertex_map(m, m, pairs);
+  ASSERT_EQ(map.source_vertex.size(), m.V.rows());
+  int exact = 0;
+  double worst = 0.0;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    exact += map.source_vertex[v] == v;
+    worst = std::max(worst, (m.V.row(map.source_vertex[v]) - m.V.row(v)).norm());
+  }
+  EXPECT_GT(exact, 0.95 * m.V.rows());
+  EXPECT_LT(worst, 0.1);  // body height 1.8
+}
+
+TEST(LandmarkMap, MirroredLandmarksMapLeftToRight) {
+  // Landmarks paired with their mirror images (x -> -x): every vertex must land on the mirror side.
+  const TriangleMesh m = make_humanoid(coarse());
+  const std::vector<int> lm = spread_vertices(m, 8);
+  auto mirror_of = [&](int v) {
+    Eigen::RowVector3d p = m.V.row(v);
+    p.x() = -p.x();
+    Eigen::Index best = 0;
+    (m.V.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
+    return static_cast<int>(best);
+  };
+  std::vector<std::pair<int, int>> pairs;
+  for (int v : lm) pairs.push_back({mirror_of(v), v});
+  const LandmarkMap map = landmark_vertex_map(m, m, pairs);
+  int wrong_side = 0, off_midplane = 0;
+  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
+    const double x = m.V(v, 0), xs = m.V(map.source_vertex[v], 0);
+    if (std::abs(x) > 0.08) {
+      ++off_midplane;
+      wrong_side += (x > 0) == (xs > 0);
+    }
+  }
+  ASSERT_GT(off_midplane, 100);
+  EXPECT_LT(wrong_side, 0.05 * off_midplane);
+}
+
+TEST(LandmarkMap, BadInput) {
+  const TriangleMesh m = make_humanoid(coarse());
+  EXPECT_THROW(landmark_vertex_map(m, m, {{0, 0}, {1, 1}}), InvalidInputError);
+  EXPECT_THROW(landmark_vertex_map(m, m, {{0, 0}, {1, 1}, {2, static_cast<int>(m.V.rows())}}), InvalidInputError);
+  EXPECT_THROW(landmark_vertex_map(m, m, {{0, 0}, {0, 0}, {0, 0}}), InvalidInputError);  // duplicates dropped
+}
+
+}  // namespace
+}  // namespace symcorr
