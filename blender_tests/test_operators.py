@@ -9,7 +9,7 @@ import pytest
 from conftest import add_shape, select, shape_arrays
 
 OPERATORS = ["extract_skeleton", "update_skeleton", "import_skeleton", "export_skeleton", "show_structure",
-             "match_selected", "draw_links", "inspect_link", "transfer", "clear"]
+             "match_selected", "draw_links", "inspect_link", "transfer", "transfer_rig", "clear"]
 
 
 def op(name):

@@ -9,7 +9,7 @@ import bpy
 from conftest import ROOT
 
 DATA_CHANGING = ["extract_skeleton", "show_structure", "match_selected", "inspect_link", "clear", "draw_links",
-                 "import_skeleton"]
+                 "import_skeleton", "transfer_rig"]
 
 
 def test_undo_restores_the_scene_after_every_operator(tmp_path):

@@ -12,7 +12,8 @@ import numpy as np
 from bpy.props import BoolProperty, IntProperty, StringProperty
 from bpy_extras.io_utils import ExportHelper, ImportHelper
 
-from . import display, engine, inspection, links, mesh_data, native, skeleton_object, structure, transfer
+from . import (display, engine, inspection, links, mesh_data, native, rig_transfer, skeleton_object, structure,
+               transfer)
 
 
 def is_user_mesh(obj):
@@ -348,6 +349,32 @@ class SYMCORR_OT_transfer(GuardedOperator, bpy.types.Operator):
                 f"(landmarks: {len(result['matches'])}, median residual {float(np.median(residual)):.3f})")
 
 
+class SYMCORR_OT_transfer_rig(GuardedOperator, bpy.types.Operator):
+    """Copy the source's armature onto the target (joints moved through the match), with skin weights
+    and the source rig's action"""
+
+    bl_idname = "symcorr.transfer_rig"
+    bl_label = "Transfer Rig"
+
+    weights: BoolProperty(name="Skin weights", default=True, description="Copy the vertex groups too")
+    motion: BoolProperty(name="Motion", default=True, description="Assign the source rig's action to the new rig")
+
+    @classmethod
+    def poll(cls, context):
+        return bool(context.selected_objects)
+
+    def run(self, context):
+        _leave_edit_mode(context)
+        source, target = selected_pair(context)
+        result = links.stored_result(source, target)
+        if result is None:
+            raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}': run Match Selected")
+        rig, n_bones, groups = rig_transfer.transfer_rig(context, engine.module(), source, target, result,
+                                                         self.weights, self.motion)
+        action = rig.animation_data.action.name if rig.animation_data and rig.animation_data.action else "none"
+        return f"{rig.name}: {n_bones} bones, {len(groups)} vertex groups, action {action}"
+
+
 class SYMCORR_OT_clear(GuardedOperator, bpy.types.Operator):
     """Delete everything the add-on drew (structure, links, highlight); skeletons and results stay"""
 
@@ -363,7 +390,8 @@ class SYMCORR_OT_clear(GuardedOperator, bpy.types.Operator):
 
 classes = (SYMCORR_OT_extract_skeleton, SYMCORR_OT_update_skeleton, SYMCORR_OT_import_skeleton,
            SYMCORR_OT_export_skeleton, SYMCORR_OT_show_structure, SYMCORR_OT_match_selected,
-           SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_transfer, SYMCORR_OT_clear)
+           SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_transfer,
+           SYMCORR_OT_transfer_rig, SYMCORR_OT_clear)
 
 
 register, unregister = bpy.utils.register_classes_factory(classes)

@@ -50,6 +50,14 @@ def steps():
             bpy.data.objects.remove(o)
         mesh_data.new_mesh_object("A", V, F)
         mesh_data.new_mesh_object("B", V2, F2)
+        arm = bpy.data.objects.new("Rig", bpy.data.armatures.new("Rig"))  # a one-bone rig on A
+        bpy.context.scene.collection.objects.link(arm)
+        select(["Rig"], "Rig")
+        bpy.ops.object.mode_set(mode='EDIT')
+        bone = arm.data.edit_bones.new("body")
+        bone.head, bone.tail = (-0.5, 0, 0.75), (0.5, 0, 0.75)
+        bpy.ops.object.mode_set(mode='OBJECT')
+        bpy.data.objects["A"].modifiers.new("Armature", 'ARMATURE').object = arm
         bpy.ops.ed.undo_push(message="setup")
     yield 0.1
     path = os.path.join(TMP, "A.skeleton.json")
@@ -64,6 +72,7 @@ def steps():
         ("import_skeleton", ["B"], "B", {"filepath": path}),
         ("update_skeleton", ["A"], "A", {}),
         ("transfer", ["A", "B"], "B", {}),
+        ("transfer_rig", ["A", "B"], "B", {}),
     ]
     report = {}
     for name, sel, active, kw in plan:

@@ -1,0 +1,124 @@
+"""Transfer a rig (armature, skin weights, action) from the source mesh to the target through the match.
+
+Bone joints lie inside the mesh, so they are carried by the surface around them: for each
+joint, its ``ring`` (the k nearest source vertices) is mapped to the target by the dense
+landmark map (``symcorr.landmark_map``, source → target); the target joint is the mapped
+ring's centroid plus the joint's offset from its own ring centroid, scaled by the ratio of
+the two rings' spreads. The new armature ``<target>.rig`` is a copy of the source armature
+(bone names, hierarchy, rolls, constraints) with moved joints, placed at the target's
+transform; the target gets the source's vertex groups and an Armature modifier; the source
+rig's action, if any, is assigned to the new rig (bone-local rotations carry over as they are).
+"""
+import numpy as np
+
+from . import mesh_data, transfer
+
+RING = 24
+
+
+def source_armature(mesh_obj):
+    """The armature deforming ``mesh_obj`` (first Armature modifier, else an armature parent), or None."""
+    for mod in mesh_obj.modifiers:
+        if mod.type == 'ARMATURE' and mod.object is not None:
+            return mod.object
+    if mesh_obj.parent is not None and mesh_obj.parent.type == 'ARMATURE':
+        return mesh_obj.parent
+    return None
+
+
+def _local_vertices(obj):
+    n = len(obj.data.vertices)
+    P = np.empty(n * 3)
+    obj.data.vertices.foreach_get("co", P)
+    return P.reshape(n, 3)
+
+
+def map_points(points, VS, VT, forward):
+    """Carry points in source-local coordinates to target-local ones (see the module comment)."""
+    out = []
+    for p in np.asarray(points, dtype=float).reshape(-1, 3):
+        d2 = ((VS - p) ** 2).sum(axis=1)
+        ring = np.argpartition(d2, min(RING, len(d2) - 1))[:RING]
+        cs = VS[ring].mean(axis=0)
+        ct = VT[forward[ring]].mean(axis=0)
+        rs = np.sqrt(((VS[ring] - cs) ** 2).sum(axis=1).mean())
+        rt = np.sqrt(((VT[forward[ring]] - ct) ** 2).sum(axis=1).mean())
+        scale = rt / rs if rs > 1e-12 else 1.0
+        out.append(ct + (p - cs) * scale)
+    return np.array(out).reshape(-1, 3)
+
+
+def transfer_rig(context, sc, source, target, result, weights=True, motion=True):
+    """Create ``<target>.rig`` and bind ``target`` to it; returns (rig object, bones moved, groups copied)."""
+    import bpy
+    from mathutils import Vector
+
+    arm = source_armature(source)
+    if arm is None:
+        raise mesh_data.InputError(f"'{source.name}' has no armature (Armature modifier or armature parent)")
+    pairs = transfer.landmark_pairs(result)
+    if len(pairs) < 3:
+        raise mesh_data.InputError(f"the match has {len(pairs)} pairs: a rig transfer needs at least 3")
+    VS_arr, FS = mesh_data.mesh_arrays(source)
+    VT_arr, FT = mesh_data.mesh_arrays(target)
+    forward, _ = sc.landmark_map(VT_arr, FT, VS_arr, FS, [(t, s) for s, t in pairs])  # source vertex → target
+    forward = np.asarray(forward, dtype=np.int64)
+    VS, VT = _local_vertices(source), _local_vertices(target)
+
+    # joints in source-local coordinates
+    to_source = source.matrix_world.inverted() @ arm.matrix_world
+    bones = list(arm.data.bones)
+    heads = [to_source @ b.head_local for b in bones]
+    tails = [to_source @ b.tail_local for b in bones]
+    mapped = map_points([tuple(v) for v in heads + tails], VS, VT, forward)
+
+    name = f"{target.name}.rig"
+    old = bpy.data.objects.get(name)
+    if old is not None:
+        data = old.data
+        bpy.data.objects.remove(old, do_unlink=True)
+        if data.users == 0:
+            bpy.data.armatures.remove(data)
+    rig = bpy.data.objects.new(name, arm.data.copy())
+    rig.data.name = name
+    (target.users_collection[0] if target.users_collection else context.scene.collection).objects.link(rig)
+    rig.matrix_world = target.matrix_world.copy()  # armature space = target-local space
+    rig["symcorr_role"] = "rig"
+    rig["symcorr_rig_of"] = arm.name
+
+    view_layer = context.view_layer
+    previous_active = view_layer.objects.active
+    selected = [o for o in view_layer.objects if o.select_get()]
+    for o in selected:
+        o.select_set(False)
+    view_layer.objects.active = rig
+    rig.select_set(True)
+    bpy.ops.object.mode_set(mode='EDIT')
+    try:
+        rolls = {b.name: b.roll for b in rig.data.edit_bones}
+        n = len(bones)
+        for i, b in enumerate(bones):
+            eb = rig.data.edit_bones[b.name]
+            eb.head = Vector(mapped[i])
+            eb.tail = Vector(mapped[n + i])
+            eb.roll = rolls[b.name]
+    finally:
+        bpy.ops.object.mode_set(mode='OBJECT')
+        rig.select_set(False)
+        for o in selected:
+            o.select_set(True)
+        view_layer.objects.active = previous_active
+
+    groups = []
+    if weights:
+        backward, _ = transfer.vertex_map(sc, source, target, result)  # target vertex → source vertex
+        groups = transfer.transfer_vertex_groups(source, target, backward)
+    mod = next((m for m in target.modifiers if m.type == 'ARMATURE' and m.name == "SymCorr rig"), None)
+    if mod is None:
+        mod = target.modifiers.new("SymCorr rig", 'ARMATURE')
+    mod.object = rig
+    mod.use_vertex_groups = True
+    if motion and arm.animation_data is not None and arm.animation_data.action is not None:
+        rig.animation_data_create()
+        rig.animation_data.action = arm.animation_data.action
+    return rig, len(bones), groups

@@ -1,0 +1,124 @@
+"""Rig transfer: a rigged generated human onto a differently tessellated, moved copy."""
+import math
+
+import bpy
+import numpy as np
+import pytest
+from mathutils import Quaternion
+
+from conftest import add_shape, select
+
+C, S = math.cos(math.radians(35)), math.sin(math.radians(35))
+BONES = {  # name: (head, tail, parent) in the humanoid's local coordinates (see make_humanoid)
+    "spine": ((0, 0, 0.95), (0, 0, 1.45), None),
+    "head": ((0, 0, 1.5), (0, 0, 1.78), "spine"),
+    "arm.L": ((0.2, 0, 1.45), (0.2 + 0.62 * C, 0, 1.45 - 0.62 * S), "spine"),
+    "arm.R": ((-0.2, 0, 1.45), (-0.2 - 0.62 * C, 0, 1.45 - 0.62 * S), "spine"),
+    "leg.L": ((0.09, 0, 0.92), (0.2, 0, 0.06), "spine"),
+    "leg.R": ((-0.09, 0, 0.92), (-0.2, 0, 0.06), "spine"),
+}
+
+
+def _segment_distance(P, a, b):
+    a, b = np.array(a), np.array(b)
+    t = np.clip(((P - a) @ (b - a)) / ((b - a) @ (b - a)), 0, 1)
+    return np.linalg.norm(P - (a + t[:, None] * (b - a)), axis=1)
+
+
+def rig_humanoid(obj):
+    """Armature with the bones above, rigid skin weights (nearest bone), an action on arm.L."""
+    arm = bpy.data.objects.new("Armature", bpy.data.armatures.new("Armature"))
+    bpy.context.scene.collection.objects.link(arm)
+    arm.matrix_world = obj.matrix_world.copy()
+    select([arm], arm)
+    bpy.ops.object.mode_set(mode='EDIT')
+    for name, (h, t, parent) in BONES.items():
+        eb = arm.data.edit_bones.new(name)
+        eb.head, eb.tail = h, t
+        if parent:
+            eb.parent = arm.data.edit_bones[parent]
+    bpy.ops.object.mode_set(mode='OBJECT')
+    P = np.array([v.co[:] for v in obj.data.vertices])
+    D = np.stack([_segment_distance(P, h, t) for h, t, _ in BONES.values()], axis=1)
+    nearest = D.argmin(axis=1)
+    for k, name in enumerate(BONES):
+        g = obj.vertex_groups.new(name=name)
+        g.add([int(i) for i in np.flatnonzero(nearest == k)], 1.0, 'REPLACE')
+    mod = obj.modifiers.new("Armature", 'ARMATURE')
+    mod.object = arm
+    pb = arm.pose.bones["arm.L"]
+    pb.rotation_mode = 'QUATERNION'
+    pb.keyframe_insert("rotation_quaternion", frame=1)
+    pb.rotation_quaternion = Quaternion((1, 0, 0), 0.8)  # about the bone-local x axis (y is along the bone)
+    pb.keyframe_insert("rotation_quaternion", frame=10)
+    pb.rotation_quaternion = (1, 0, 0, 0)
+    return arm
+
+
+def _matched_pair():
+    src = add_shape("humanoid", "Src", voxel=0.03)
+    tgt = add_shape("humanoid", "Tgt", voxel=0.035)  # another tessellation of the same body
+    tgt.location = (3.0, 1.0, 0.0)
+    tgt.rotation_euler = (0.0, 0.0, 0.7)
+    tgt.scale = (1.2, 1.2, 1.2)
+    bpy.context.view_layer.update()
+    arm = rig_humanoid(src)
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.match_selected() == {"FINISHED"}
+    return src, tgt, arm
+
+
+def test_transfer_rig_places_bones_and_binds_the_target(addon):
+    src, tgt, arm = _matched_pair()
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
+    rig = bpy.data.objects["Tgt.rig"]
+    assert sorted(b.name for b in rig.data.bones) == sorted(BONES)
+    assert rig.data.bones["head"].parent.name == "spine"
+    assert np.allclose(np.array(rig.matrix_world), np.array(tgt.matrix_world), atol=1e-6)
+    for name, (h, t, _) in BONES.items():
+        b = rig.data.bones[name]
+        assert np.linalg.norm(np.array(b.head_local) - h) < 0.06, name  # body 1.8 tall
+        assert np.linalg.norm(np.array(b.tail_local) - t) < 0.06, name
+    assert rig.data.bones["leg.L"].head_local.x > 0 and rig.data.bones["arm.R"].tail_local.x < 0  # no flip
+    mod = next(m for m in tgt.modifiers if m.type == 'ARMATURE')
+    assert mod.object is rig
+    assert sorted(g.name for g in tgt.vertex_groups) == sorted(BONES)
+    assert rig.animation_data.action is arm.animation_data.action
+    assert "6 bones, 6 vertex groups" in bpy.context.scene.symcorr.last_message
+
+    # the new rig deforms the target: bending arm.L moves the left hand, not the right one
+    W = np.array([v.co[:] for v in tgt.data.vertices])
+    left_hand = np.flatnonzero((W[:, 0] > 0.55) & (W[:, 2] < 1.2))
+    right_hand = np.flatnonzero((W[:, 0] < -0.55) & (W[:, 2] < 1.2))
+    assert len(left_hand) > 10 and len(right_hand) > 10
+    rig.animation_data.action = None
+    pb = rig.pose.bones["arm.L"]
+    pb.rotation_mode = 'QUATERNION'
+    pb.rotation_quaternion = Quaternion((1, 0, 0), 0.8)  # about the bone-local x axis (y is along the bone)
+    bpy.context.view_layer.update()
+    dg = bpy.context.evaluated_depsgraph_get()
+    ev = tgt.evaluated_get(dg).to_mesh()
+    E = np.array([v.co[:] for v in ev.vertices])
+    tgt.evaluated_get(dg).to_mesh_clear()
+    assert np.linalg.norm(E[left_hand] - W[left_hand], axis=1).mean() > 0.1
+    assert np.linalg.norm(E[right_hand] - W[right_hand], axis=1).max() < 1e-4
+
+
+def test_transfer_rig_replaces_its_previous_result(addon):
+    src, tgt, arm = _matched_pair()
+    select([src, tgt], tgt)
+    bpy.ops.symcorr.transfer_rig()
+    bpy.ops.symcorr.transfer_rig(motion=False)
+    rigs = [o for o in bpy.data.objects if o.get("symcorr_role") == "rig"]
+    assert len(rigs) == 1
+    assert len([m for m in tgt.modifiers if m.type == 'ARMATURE']) == 1
+
+
+def test_transfer_rig_needs_an_armature(addon):
+    a = add_shape("humanoid", "A", voxel=0.035)
+    b = add_shape("humanoid", "B", voxel=0.035)
+    select([a, b], b)
+    bpy.ops.symcorr.match_selected()
+    with pytest.raises(RuntimeError, match="no armature"):
+        bpy.ops.symcorr.transfer_rig()
