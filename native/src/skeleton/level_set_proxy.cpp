@@ -202,6 +202,7 @@ TriangleMesh contour_sampled_field(const SampledField& field, double isovalue) {
   // Values are stored relative to the isovalue; beyond the band they are
   // clamped and made inactive (the sign is all volumeToMesh needs there).
   const float band = static_cast<float>(3.0 * field.voxel_size);
+  const float tiny = static_cast<float>(1e-4 * field.voxel_size);
   openvdb::FloatGrid grid(band);
   grid.setTransform(openvdb::math::Transform::createLinearTransform(field.voxel_size));
   grid.setGridClass(openvdb::GRID_LEVEL_SET);
@@ -212,6 +213,9 @@ TriangleMesh contour_sampled_field(const SampledField& field, double isovalue) {
       for (int i = 0; i < n.x(); ++i) {
         float v = static_cast<float>(field.values[field.index(i, j, k)] - isovalue);
         if (std::isnan(v)) v = band;  // NaN counts as outside
+        // A sample exactly on the isovalue puts the crossings of all its edges on the sample
+        // itself: coincident points and zero-area triangles. Nudge it outside.
+        if (std::abs(v) < tiny) v = tiny;
         const openvdb::Coord ijk(field.first_index.x() + i, field.first_index.y() + j,
                                  field.first_index.z() + k);
         if (v < 0.0f) any_inside = true;

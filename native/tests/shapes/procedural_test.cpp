@@ -160,6 +160,24 @@ TEST(ProceduralShapesTest, topology_holds_at_coarse_and_fine_voxel_sizes) {
   }
 }
 
+TEST(ProceduralShapesTest, no_zero_area_faces_at_any_voxel_size) {
+  // Samples that fall exactly on the surface used to give coincident points and zero-area
+  // triangles (humanoid at 0.03, quadruped at 0.025), which the topology then sees as holes.
+  for (double h : {0.02, 0.025, 0.03, 0.035}) {
+    ShapeOptions o;
+    o.voxel_size = h;
+    for (const auto& s : named_shapes()) {
+      const TriangleMesh m = s.make(o);
+      int degenerate = 0;
+      for (int f = 0; f < m.n_faces(); ++f) {
+        const Eigen::Vector3d a = m.V.row(m.F(f, 0)), b = m.V.row(m.F(f, 1)), c = m.V.row(m.F(f, 2));
+        degenerate += (b - a).cross(c - a).norm() < 1e-12;
+      }
+      EXPECT_EQ(degenerate, 0) << s.name << " voxel " << h;
+    }
+  }
+}
+
 TEST(ProceduralShapesTest, face_count_scales_with_inverse_square_voxel_size) {
   ShapeOptions fine;
   fine.voxel_size = 0.01;
