@@ -25,7 +25,7 @@
 
 #include "symcorr/geodesics/heat_method.h"
 #include "symcorr/io/read_mesh.h"
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 #include "symcorr/skeleton/decimate_tracked.h"
 #include "symcorr/skeleton/extract_skeleton.h"
 #include "symcorr/skeleton/fill_holes.h"

@@ -3,7 +3,7 @@
 
 #include "cli_common.h"
 #include "symcorr/io/read_mesh.h"
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 
 namespace symcorr::cli {
 

@@ -1,7 +1,7 @@
 // Exceptions, mesh conversion and validation.
 #include "bindings.h"
 #include "symcorr/core/exceptions.h"
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 
 namespace symcorr::python {
 

@@ -12,7 +12,7 @@
 #include <sstream>
 
 #include "symcorr/core/exceptions.h"
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 
 namespace symcorr {
 namespace {

@@ -21,7 +21,7 @@
 
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/topology.h"
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 
 namespace symcorr {
 namespace {

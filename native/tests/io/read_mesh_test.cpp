@@ -6,7 +6,7 @@
 
 #include "helpers.h"
 #include "symcorr/core/exceptions.h"
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 #include "symcorr/shapes/primitives.h"
 
 using namespace symcorr;

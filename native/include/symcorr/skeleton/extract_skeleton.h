@@ -15,7 +15,7 @@
 #include "symcorr/core/mesh.h"
 #include "symcorr/core/progress.h"
 #include "symcorr/core/timer.h"
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 #include "symcorr/skeleton/mcf_skeleton.h"
 #include "symcorr/skeleton/skeleton.h"
 #include "symcorr/skeleton/skeleton_cleanup.h"

@@ -1,4 +1,4 @@
-#include "symcorr/io/validate_mesh.h"
+#include "symcorr/core/validate_mesh.h"
 
 #include <Eigen/Geometry>
 #include <cmath>
