@@ -159,3 +159,22 @@ def test_missing_or_foreign_native_module_is_reported(tmp_path):
     msg = out.split("MSG=")[1].splitlines()[0]
     assert "cpython-39" in msg and "cpython-311" in msg and "rebuild" in msg, msg
     assert "native module not available" in out.split("OPERR=")[1]
+
+
+def test_cli_batch_one_source_many_targets(shape_files, tmp_path):
+    out = tmp_path / "batch"
+    r = run_blender(["-P", CLI, "--", "batch", shape_files["off"], shape_files["other"], shape_files["obj"],
+                     str(tmp_path / "missing.off"), "--out-dir", str(out), "--blend"])
+    assert r.returncode == 3, r.stdout[-3000:] + r.stderr[-3000:]  # one target failed, the others ran
+    assert "no such file" in r.stderr
+    results = sorted(p.name for p in out.glob("*.json") if not p.name.endswith(".skeleton.json"))
+    assert results == ["quadruped__quadruped.json", "quadruped__quadruped_coarse.json"]
+    assert (out / "quadruped.skeleton.json").exists() and (out / "quadruped__quadruped.blend").exists()
+    # the source skeleton is extracted for the first target only, then read back
+    reports = [line for line in r.stdout.splitlines() if line.startswith("[symcorr]") and "matches of" in line]
+    assert len(reports) == 2
+    assert sum("'quadruped': skeleton extracted" in line for line in reports) == 1
+    table = [line for line in r.stdout.splitlines() if line.startswith("| ")]
+    assert len(table) == 1 + 3 and "exit 2" in table[-1]
+    for name in results:
+        assert len(json.loads((out / name).read_text())["matches"]) >= 6

@@ -2,6 +2,8 @@
 
     blender -b --factory-startup -P <addon>/symcorr_blender/cli.py -- match A B --out result.blend \
         [--json result.json] [--render result.png] [--mode thesis|electors] [--no-orientation] [--no-partial]
+    blender -b --factory-startup -P <addon>/symcorr_blender/cli.py -- batch A B C D --out-dir results/ \
+        [--blend] [--render]        # one source against many targets, the source's skeleton extracted once
 
 Works from the source tree (``addon/symcorr_blender/cli.py`` finds ``build/python``)
 and from an installed add-on (``lib/`` beside this file). Meshes (OBJ, OFF, PLY, STL)
@@ -65,6 +67,18 @@ def parse(argv):
     m.add_argument("--structure", action="store_true", help="also draw the structure of both shapes")
     m.add_argument("--labels", action="store_true", help="number the links")
     m.add_argument("--resolution", default="1280x720", help="render size WxH")
+    b = sub.add_parser("batch", help="match one source against many targets (per-shape work done once)")
+    b.add_argument("source")
+    b.add_argument("targets", nargs="+")
+    b.add_argument("--out-dir", required=True, help="folder for <source>__<target>.json (and .blend / .png)")
+    b.add_argument("--blend", action="store_true", help="also save a .blend per pair")
+    b.add_argument("--render", action="store_true", help="also render a PNG per pair")
+    for a in ("--mode",):
+        b.add_argument(a, choices=["thesis", "electors"], default="thesis")
+    b.add_argument("--no-orientation", action="store_true")
+    b.add_argument("--no-partial", action="store_true")
+    b.add_argument("--up", choices=["x", "y", "z"], default="z")
+    b.add_argument("--resolution", default="1280x720")
     return p.parse_args(argv)
 
 
@@ -229,13 +243,55 @@ def run_match(args):
         with open(args.json, "w") as f:
             f.write(src["symcorr_match"])
         print(f"[symcorr] wrote {args.json}")
-    bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.out))
-    print(f"[symcorr] wrote {args.out}")
+    if args.out:
+        bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.out))
+        print(f"[symcorr] wrote {args.out}")
     if args.render:
         render(args.render, args.resolution)
         print(f"[symcorr] wrote {args.render}")
     print(f"[symcorr] {len(result['matches'])} matches, total {time.monotonic() - t0:.1f} s")
     return 0
+
+
+def run_batch(args):
+    """One source against many targets; the source's skeleton is extracted once and reused."""
+    import argparse as _argparse
+
+    os.makedirs(args.out_dir, exist_ok=True)
+    stem = os.path.splitext(os.path.basename(args.source))[0]
+    skeleton_json = os.path.join(args.out_dir, f"{stem}.skeleton.json")
+    rows, failures = [], 0
+    for target in args.targets:
+        name = f"{stem}__{os.path.splitext(os.path.basename(target))[0]}"
+        one = _argparse.Namespace(
+            source=args.source, target=target, json=os.path.join(args.out_dir, name + ".json"),
+            out=os.path.join(args.out_dir, name + ".blend") if args.blend else None,
+            render=os.path.join(args.out_dir, name + ".png") if args.render else None,
+            mode=args.mode, no_orientation=args.no_orientation, no_partial=args.no_partial,
+            source_skeleton=skeleton_json if os.path.exists(skeleton_json) else None, target_skeleton=None,
+            up=args.up, no_align=False, structure=False, labels=False, resolution=args.resolution)
+        t = time.monotonic()
+        code = run_match(one)
+        n = "—"
+        if code == 0:
+            import json
+
+            with open(one.json) as f:
+                n = len(json.load(f)["matches"])
+            if one.source_skeleton is None:
+                import bpy
+
+                src = next(o for o in bpy.data.objects if o.get("symcorr_partner") and o.name == stem)
+                s, _ = _sub("skeleton_object").read_skeleton_object(
+                    src, _sub("native").load(), *_sub("mesh_data").mesh_arrays(src))
+                _sub("native").load().write_skeleton(skeleton_json, s, stem)
+        else:
+            failures += 1
+        rows.append((os.path.basename(target), n, time.monotonic() - t, "ok" if code == 0 else f"exit {code}"))
+    print("| target | matches | seconds | status |\n|---|---:|---:|---|")
+    for r in rows:
+        print(f"| {r[0]} | {r[1]} | {r[2]:.2f} | {r[3]} |")
+    return FAILURE if failures else 0
 
 
 def main(argv):
@@ -246,6 +302,8 @@ def main(argv):
     try:
         if args.command == "match":
             return run_match(args)
+        if args.command == "batch":
+            return run_batch(args)
     except Exception:  # never leave Blender with a traceback and exit code 0
         traceback.print_exc()
         return INTERNAL
