@@ -376,3 +376,15 @@ def test_transfer_needs_a_match(addon):
     select([a, b], b)
     with pytest.raises(RuntimeError, match="no stored match"):
         op("transfer")()
+
+
+def test_selected_skeleton_objects_stand_for_their_meshes(addon):
+    import bpy
+
+    a = add_shape("quadruped", "A")
+    b = add_shape("quadruped", "B")
+    select([a, b], b)
+    op("extract_skeleton")()
+    select([bpy.data.objects["A.skeleton"], bpy.data.objects["B.skeleton"]], bpy.data.objects["B.skeleton"])
+    assert op("match_selected")() == {"FINISHED"}
+    assert "A→B links" in bpy.data.objects

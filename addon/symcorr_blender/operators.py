@@ -257,14 +257,18 @@ class SYMCORR_OT_match_selected(GuardedOperator, bpy.types.Operator):
 
 def selected_pair(context):
     """(source, target) from the selection: exactly two meshes, the active one is the target."""
-    objs = [o for o in context.selected_objects if o.get("symcorr_role") is None]
+    objs = []
+    for o in context.selected_objects:  # a selected skeleton object stands for its mesh
+        o = _mesh_of(o)
+        if o.get("symcorr_role") is None and o not in objs:
+            objs.append(o)
     if len(objs) != 2:
         raise mesh_data.InputError(f"select exactly two mesh objects (source, then target as active); "
                                    f"{len(objs)} selected")
     for o in objs:
         if o.type != 'MESH':
             raise mesh_data.InputError(f"'{o.name}' is a {o.type.lower()} object, not a mesh")
-    target = context.view_layer.objects.active
+    target = _mesh_of(context.view_layer.objects.active)
     if target not in objs:
         raise mesh_data.InputError("make one of the two selected meshes active: the active one is the target")
     source = objs[0] if objs[1] == target else objs[1]
