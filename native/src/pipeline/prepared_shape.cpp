@@ -195,19 +195,6 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   for (int i = 0; i < N; ++i)
     if (S.structure.core_of[i] >= 0 && std::isfinite(S.structure.trunk_distance[i]))
       td_max[S.structure.core_of[i]] = std::max(td_max[S.structure.core_of[i]], S.structure.trunk_distance[i]);
-  if (opt.trunk_median_of_ends) {
-    std::vector<std::vector<double>> end_td(S.structure.core_paths.size());
-    for (int i = 0; i < N; ++i)
-      if (is_feature[i] && part_kind(i) == NodeKind::End && S.structure.core_of[i] >= 0 &&
-          std::isfinite(S.structure.trunk_distance[i]) && S.structure.trunk_distance[i] > 0)
-        end_td[S.structure.core_of[i]].push_back(S.structure.trunk_distance[i]);
-    for (size_t c = 0; c < end_td.size(); ++c) {
-      auto& v = end_td[c];
-      if (v.empty()) continue;
-      std::nth_element(v.begin(), v.begin() + v.size() / 2, v.end());
-      td_max[c] = v[v.size() / 2];
-    }
-  }
   S.centricity.resize(F);
   S.trunk.resize(F);
   S.part.resize(F);
@@ -320,7 +307,6 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
       if (!s.allFinite() || s.norm() <= 0) return Eigen::Vector3d(Eigen::Vector3d::Zero());
       return Eigen::Vector3d(s.normalized());
     };
-    const double band = opt.orientation_band * std::sqrt(areas.sum());
     S.handedness.assign(static_cast<size_t>(F) * F * F, 0.0);
     auto put = [&](int x, int y, int z, double h) { S.handedness[(static_cast<size_t>(x) * F + y) * F + z] = h; };
     for (size_t i = 0; i < ends.size(); ++i)
@@ -330,35 +316,16 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
           Eigen::Index x = 0;
           const Eigen::VectorXd sum = D.col(fa) + D.col(fb) + D.col(fc);
           if (!sum.allFinite()) continue;  // a point in another component
-          const double lowest = sum.minCoeff(&x);
-          auto hand_at = [&](int v, double& weight) {
-            Eigen::Vector3d n = Eigen::Vector3d::Zero();
-            for (int fi : faces_at[v]) n += areas[fi] * normals.row(fi).transpose();
-            weight = n.norm();
-            if (weight <= 0) return 0.0;
-            n.normalize();
-            if (S.orientation_flipped) n = -n;
-            const Eigen::Vector3d ga = unit_at(grads[fa], v), gb = unit_at(grads[fb], v), gc = unit_at(grads[fc], v);
-            const double h = n.dot(ga.cross(gb) + gb.cross(gc) + gc.cross(ga));
-            return std::isfinite(h) ? h : 0.0;
-          };
-          double h = 0.0;
-          if (band > 0) {
-            // Area-weighted mean over the near-minimum band: two equally good centres on
-            // opposite sides of a tube (front and back of a torso) have opposite signs and cancel.
-            double hs = 0.0, ws = 0.0;
-            for (int v = 0; v < mesh.n_vertices(); ++v) {
-              if (sum[v] > lowest + band) continue;
-              double w = 0.0;
-              const double hv = hand_at(v, w);
-              hs += w * hv;
-              ws += w;
-            }
-            h = ws > 0 ? hs / ws : 0.0;
-          } else {
-            double w = 0.0;
-            h = hand_at(static_cast<int>(x), w);
-          }
+          sum.minCoeff(&x);
+          Eigen::Vector3d n = Eigen::Vector3d::Zero();
+          for (int fi : faces_at[x]) n += areas[fi] * normals.row(fi).transpose();
+          if (n.norm() <= 0) continue;
+          n.normalize();
+          if (S.orientation_flipped) n = -n;
+          const Eigen::Vector3d ga = unit_at(grads[fa], static_cast<int>(x)), gb = unit_at(grads[fb], static_cast<int>(x)),
+                                gc = unit_at(grads[fc], static_cast<int>(x));
+          double h = n.dot(ga.cross(gb) + gb.cross(gc) + gc.cross(ga));
+          if (!std::isfinite(h)) h = 0.0;
           // Even permutations keep the sign, odd ones flip it.
           put(fa, fb, fc, h);
           put(fb, fc, fa, h);

@@ -6,8 +6,6 @@
 #include <map>
 #include <numeric>
 #include <set>
-#include <cstdio>
-#include <cstdlib>
 
 namespace symcorr {
 namespace {
@@ -161,21 +159,18 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
     info.link_pairs.insert(info.link_pairs.end(), pairs_at[j].begin(), pairs_at[j].end());
   }
 
-  // 2. Symmetry axes from central links. A link that is itself one of a symmetric pair (an arm,
-  // paired with the other arm at the shoulders) lies on one side of the symmetry: it may collect
-  // votes at its other end (the fingers of a hand vote for the arm), but it is not an axis.
-  if (std::getenv("SYMCORR_DEBUG_SYM")) {
-    for (const auto& p : info.link_pairs)
-      fprintf(stderr, "pair at %d: links %d(%d-%d, len %.3f) %d(%d-%d, len %.3f) score %.2f\n", p.junction, p.link_a,
-              info.links[p.link_a].from, info.links[p.link_a].to, info.links[p.link_a].length, p.link_b,
-              info.links[p.link_b].from, info.links[p.link_b].to, info.links[p.link_b].length, p.score);
-    for (size_t l = 0; l < info.links.size(); ++l)
-      if (info.links[l].central())
-        fprintf(stderr, "central link %zu: %d-%d len %.3f vote %.2f\n", l, info.links[l].from, info.links[l].to,
-                info.links[l].length, info.link_score[l]);
-  }
+  // 2. Symmetry axes from central links. A link of the strongest symmetric pair at a junction (an
+  // arm, paired with the other arm at the shoulders) lies on one side of that symmetry: it may
+  // collect votes at its other end (the fingers of a hand vote for the arm) but is not an axis.
+  // Weaker pairs at a junction with a stronger one (the neck and the spine of a quadruped next to
+  // its front legs) do not count here.
   std::vector<bool> paired_link(info.links.size(), false);
-  for (const auto& p : info.link_pairs) paired_link[p.link_a] = paired_link[p.link_b] = true;
+  for (int j = 0; j < n; ++j) {
+    const SymmetricLinkPair* top = nullptr;
+    for (const auto& p : pairs_at[j])
+      if (!top || p.score > top->score) top = &p;
+    if (top) paired_link[top->link_a] = paired_link[top->link_b] = true;
+  }
   std::vector<int> central;
   for (size_t l = 0; l < info.links.size(); ++l) {
     const auto& L = info.links[l];

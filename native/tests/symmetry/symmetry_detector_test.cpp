@@ -2,6 +2,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
 #include "symcorr/shapes/procedural.h"
 #include "symcorr/skeleton/extract_skeleton.h"
 
@@ -62,4 +66,94 @@ TEST(SymmetryDetectorTest, strict_filters_find_fewer_pairs) {
   const Detected d = detect(make_humanoid(), strict);
   EXPECT_TRUE(d.sym.pairs.empty());
   EXPECT_FALSE(d.sym.symmetry_found);
+}
+
+namespace {
+
+// A skeleton graph built by hand: chains of nodes 0.05 apart between given points.
+struct GraphBuilder {
+  std::vector<Eigen::RowVector3d> pos;
+  std::vector<double> rad;
+  std::vector<std::array<int, 2>> edges;
+  int node(const Eigen::RowVector3d& p, double r) {
+    pos.push_back(p);
+    rad.push_back(r);
+    return static_cast<int>(pos.size()) - 1;
+  }
+  int chain(int from, const Eigen::RowVector3d& to, double r) {
+    const Eigen::RowVector3d a = pos[from];
+    const int steps = std::max(1, static_cast<int>(std::round((to - a).norm() / 0.05)));
+    int prev = from;
+    for (int k = 1; k <= steps; ++k) {
+      const int v = node(a + (to - a) * (double(k) / steps), r);
+      edges.push_back({std::min(prev, v), std::max(prev, v)});
+      prev = v;
+    }
+    return prev;
+  }
+  Skeleton build() const {
+    Skeleton s;
+    s.positions.resize(static_cast<int>(pos.size()), 3);
+    s.radius.resize(static_cast<int>(pos.size()));
+    for (size_t i = 0; i < pos.size(); ++i) {
+      s.positions.row(static_cast<int>(i)) = pos[i];
+      s.radius[static_cast<int>(i)] = rad[i];
+    }
+    s.edges = edges;
+    s.edge_is_joint.assign(edges.size(), false);
+    s.node_component.assign(pos.size(), 0);
+    update_node_kinds(s);
+    return s;
+  }
+};
+
+// Hips, shoulders, head, two legs, two arms ending in hands with three fingers each.
+Skeleton stick_figure(std::vector<int>& hands) {
+  GraphBuilder g;
+  const int hip = g.node({0, 0, 0}, 0.12);
+  const int shoulder = g.chain(hip, {0, 0, 0.8}, 0.12);
+  g.chain(shoulder, {0, 0, 1.2}, 0.09);  // head
+  g.chain(hip, {-0.2, 0, -0.9}, 0.06);
+  g.chain(hip, {0.2, 0, -0.9}, 0.06);
+  for (double side : {-1.0, 1.0}) {
+    const int hand = g.chain(shoulder, {side * 0.7, 0, 0.8}, 0.04);
+    hands.push_back(hand);
+    for (double dz : {-0.06, 0.0, 0.06}) g.chain(hand, {side * 0.92, 0, 0.8 + dz}, 0.012);
+  }
+  return g.build();
+}
+
+}  // namespace
+
+TEST(SymmetryDetectorTest, a_hand_at_the_end_of_a_symmetric_arm_is_not_a_star_axis) {
+  std::vector<int> hands;
+  const Skeleton s = stick_figure(hands);
+  std::vector<bool> f(s.n_nodes());
+  for (int i = 0; i < s.n_nodes(); ++i) f[i] = s.kind[i] != NodeKind::Regular;
+  const SymmetryInfo sym = detect_symmetry(s, f, {});
+  ASSERT_TRUE(sym.symmetry_found);
+  // The hands are a symmetric pair (the far ends of the arms); neither is a symmetry axis of
+  // its own, so the structure diagnosis does not cut an arm off as a separate sub-part.
+  EXPECT_EQ(sym.partner[hands[0]], hands[1]);
+  for (const auto& axis : sym.axes)
+    for (int h : hands) EXPECT_FALSE(axis.size() == 1 && axis[0] == h) << "hand " << h << " is a star axis";
+  // The fingers of each hand are paired by the recursion below the hand pair.
+  int finger_pairs = 0;
+  for (const auto& p : sym.pairs)
+    if (std::abs(s.positions(p[0], 0)) > 0.8 && std::abs(s.positions(p[1], 0)) > 0.8) ++finger_pairs;
+  EXPECT_GE(finger_pairs, 2);
+}
+
+TEST(SymmetryDetectorTest, with_axes_avoiding_paired_links_no_axis_runs_along_an_arm) {
+  std::vector<int> hands;
+  const Skeleton s = stick_figure(hands);
+  std::vector<bool> f(s.n_nodes());
+  for (int i = 0; i < s.n_nodes(); ++i) f[i] = s.kind[i] != NodeKind::Regular;
+  SymmetryOptions o;
+  o.axes_avoid_paired_links = true;
+  const SymmetryInfo sym = detect_symmetry(s, f, o);
+  ASSERT_FALSE(sym.axes.empty());
+  for (const auto& axis : sym.axes)
+    for (int v : axis) EXPECT_LT(std::abs(s.positions(v, 0)), 1e-9) << "axis node " << v << " off the spine";
+  EXPECT_EQ(sym.partner[hands[0]], hands[1]);
 }

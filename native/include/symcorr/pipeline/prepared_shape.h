@@ -35,13 +35,6 @@ struct PrepareOptions {
   DiagnosisOptions diagnosis;          ///< diagnosis switches
   SkeletonEmbeddingOptions embedding;  ///< MDS options (the thesis uses 20 SMACOF iterations; default 100)
   ICOptions ic;                        ///< fuzzy-geodesic table options
-  bool trunk_median_of_ends = true;    ///< normalize trunk distances by the median over the end nodes dominated
-                                       ///< by the same core path instead of the maximum (thesis): one long tail
-                                       ///< then does not shrink every leg's value; default on
-  double orientation_band = 0.05;      ///< handedness of an end triple: averaged over the surface where
-                                       ///< d_a + d_b + d_c ≤ its minimum + this × sqrt(area), so that a centre
-                                       ///< that could as well lie on the front or the back of a tube cancels out
-                                       ///< (0 = the single minimum vertex); default 0.05
   ProgressCallback progress;           ///< optional progress callback
 };
 

@@ -50,9 +50,8 @@ struct SymmetryOptions {
   double pair_threshold = 0.6;         ///< minimum covered fraction of the longer link for a symmetric link pair; default 0.6
   double axis_threshold = 0.5;         ///< minimum vote of a central link to become (part of) an axis; default 0.5
   int max_recursion = 3;               ///< depth of pairing below symmetric junction pairs; default 3
-  bool axes_avoid_paired_links = false; ///< a link that is one of a symmetric pair at a junction never becomes an
-                                       ///< axis link (an arm between the fingers' junction and the shoulders is a
-                                       ///< symmetric part, not an axis); default on
+  bool axes_avoid_paired_links = false; ///< links of a junction's strongest symmetric pair never become axis links
+                                       ///< (an arm between the hand and the shoulders); default off (docs/engine.md §2)
 };
 
 /// A pair of mutually symmetric links at a junction.

@@ -1,0 +1,51 @@
+#include <gtest/gtest.h>
+
+#include "symcorr/pipeline/match.h"
+#include "symcorr/search/correspondence_search.h"
+#include "symcorr/shapes/procedural.h"
+
+using namespace symcorr;
+
+namespace {
+
+const PreparedShape& humanoid() {
+  static const PreparedShape p = prepare_shape(make_humanoid(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
+  return p;
+}
+
+}  // namespace
+
+TEST(ExplainCorrespondenceTest, identity_passes_every_test_in_search_order) {
+  const PreparedShape& P = humanoid();
+  std::vector<std::pair<int, int>> identity;
+  for (int f = P.n_features() - 1; f >= 0; --f) identity.push_back({f, f});  // any order
+  const auto v = explain_correspondence(P, P, identity);
+  ASSERT_EQ(static_cast<int>(v.size()), P.n_features());
+  const std::vector<int> order = search_order(P, MatchMode::Thesis);
+  for (size_t k = 0; k < v.size(); ++k) {
+    EXPECT_EQ(v[k].level, static_cast<int>(k));
+    EXPECT_EQ(v[k].source, order[k]);
+    EXPECT_EQ(v[k].target, order[k]);
+    EXPECT_EQ(v[k].failed_test, -1) << "pair " << v[k].source << " rejected by "
+                                    << prune_test_name(static_cast<PruneTest>(v[k].failed_test));
+  }
+}
+
+TEST(ExplainCorrespondenceTest, a_junction_matched_to_an_end_is_rejected_by_the_kind_test) {
+  const PreparedShape& P = humanoid();
+  int junction = -1, end = -1;
+  for (int f = 0; f < P.n_features(); ++f) {
+    if (P.features[f].kind == NodeKind::Junction && junction < 0) junction = f;
+    if (P.features[f].kind == NodeKind::End && end < 0) end = f;
+  }
+  ASSERT_GE(junction, 0);
+  ASSERT_GE(end, 0);
+  const auto v = explain_correspondence(P, P, {{junction, end}, {end, junction}, {-1, 3}, {junction, 0}});
+  ASSERT_EQ(v.size(), 2u);  // the out-of-range pair and the repeated source are ignored
+  for (const auto& x : v) EXPECT_EQ(x.failed_test, static_cast<int>(PruneTest::Kind));
+  // With the kind test off the same pairs get past it (and fail a later test or pass).
+  SearchOptions o;
+  o.enabled[static_cast<int>(PruneTest::Kind)] = false;
+  for (const auto& x : explain_correspondence(P, P, {{junction, end}, {end, junction}}, o))
+    EXPECT_NE(x.failed_test, static_cast<int>(PruneTest::Kind));
+}
