@@ -26,12 +26,11 @@ THESIS = {
     "Horse": (19848, 2.1, 28.4, 128.0), "Cow": (4170, 0.2, 2.2, 3.9), "Octopuses1": (14498, 2.9, 33.5, 61.6),
     "Octopuses2": (12324, 2.7, 31.4, 41.8), "Armadillo": (20000, 1.0, 9.5, 165.6),
 }
-SHAPES = [
-    ("wolf0", "tosca/wolf0.off", "Wolf"), ("dog0", "tosca/dog0.off", "Dog"), ("cat0", "tosca/cat0.off", "Cat"),
-    ("horse0", "tosca/horse0.off", "Horse"), ("cow (CGAL)", "cgal:cow", "Cow"),
-    ("SHREC 121", "shrec07/121.off", "Octopuses1"), ("SHREC 122", "shrec07/122.off", "Octopuses2"),
-    ("SHREC 281", "shrec07/281.off", "Armadillo"), ("SHREC 384", "shrec07/384.off", ""),
-    ("SHREC 2", "shrec07/2.off", ""),
+SHAPES = [  # thesis model: the same animal; "same mesh" in the table when the face counts agree too
+    ("SHREC 384", "shrec07/384.off", "Wolf"), ("wolf0", "tosca/wolf0.off", "Wolf"), ("dog0", "tosca/dog0.off", "Dog"),
+    ("cat0", "tosca/cat0.off", "Cat"), ("horse0", "tosca/horse0.off", "Horse"), ("cow (CGAL)", "cgal:cow", "Cow"),
+    ("SHREC 122", "shrec07/122.off", "Octopuses1"), ("SHREC 121", "shrec07/121.off", "Octopuses2"),
+    ("SHREC 281", "shrec07/281.off", "Armadillo"), ("SHREC 2", "shrec07/2.off", ""),
 ]
 CGAL_DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"
 
@@ -84,7 +83,8 @@ def main():
            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---|---:|---:|---:|---:|"]
     for label, faces, model, t, wall, nf in rows:
         th = THESIS.get(model)
-        thesis = f"{model} | {th[0]} | {th[1]:.1f} | {th[2]:.1f} | {th[3]:.1f}" if th else "— | | | |"
+        same = " (same mesh)" if th and th[0] == faces else ""
+        thesis = f"{model}{same} | {th[0]} | {th[1]:.1f} | {th[2]:.1f} | {th[3]:.1f}" if th else "— | | | |"
         out.append(f"| {label} | {faces} | {nf} | {ms(t, 'skeleton') / 1000:.2f} | "
                    f"{ms(t, 'symmetry', 'diagnosis', 'measures') / 1000:.3f} | {ms(t, 'mds') / 1000:.3f} | "
                    f"{ms(t, 'surface_geodesics', 'ic_table') / 1000:.3f} | {ms(t, 'orientation') / 1000:.3f} | "
