@@ -1,6 +1,10 @@
 #include "cli_common.h"
 
+#include <algorithm>
 #include <cctype>
+#include <cmath>
+#include <map>
+#include <memory>
 #include <cstdio>
 #include <iomanip>
 #include <iostream>
@@ -113,6 +117,17 @@ int run_guarded(const std::string& command, const std::function<int()>& body) {
     std::cerr << "symcorr " << command << ": internal error: " << e.what() << "\n";
     return kInternal;
   }
+}
+
+std::function<void(const std::string&, double)> stderr_progress() {
+  auto last = std::make_shared<std::map<std::string, int>>();
+  return [last](const std::string& stage, double f) {
+    const int step = static_cast<int>(std::floor(10.0 * std::clamp(f, 0.0, 1.0)));
+    auto it = last->find(stage);
+    if (it != last->end() && step <= it->second) return;
+    (*last)[stage] = step;
+    std::cerr << "[symcorr] " << stage << " " << 10 * step << "%" << std::endl;
+  };
 }
 
 }  // namespace symcorr::cli

@@ -48,6 +48,10 @@ void log(bool verbose, const std::string& message);
 /// Formats stage timings as an aligned table.
 std::string format_timings(const StageTimings& t);
 
+/// Progress printer for --verbose: "[symcorr] <stage> <n>%" on stderr, at 0 %, every further 10 % of a
+/// stage and at 100 % (the extraction reports many finer steps).
+std::function<void(const std::string&, double)> stderr_progress();
+
 /// Runs `body`, mapping symcorr exceptions to exit codes and one-line messages.
 int run_guarded(const std::string& command, const std::function<int()>& body);
 

@@ -77,9 +77,7 @@ int cmd_match(int argc, char** argv) {
     }
     const bool verbose = args.has("-v") || args.has("--verbose");
     if (verbose)
-      opt.prepare.progress = opt.progress = [](const std::string& stage, double f) {
-        std::cerr << "[symcorr] " << stage << " " << std::fixed << std::setprecision(0) << 100 * f << "%" << std::endl;
-      };
+      opt.prepare.progress = opt.progress = stderr_progress();
     const std::string src = args.positional()[0], tgt = args.positional()[1];
     StageTimings read_t;
     ScopedStageTimer t_read(read_t, "read");

@@ -72,9 +72,7 @@ int cmd_skeleton(int argc, char** argv) {
     if (opt.proxy_target_vertices < 0) throw UsageError("--target-vertices must be >= 0");
     if (opt.mcf.max_iterations <= 0) throw UsageError("--max-iterations must be > 0");
     if (verbose)
-      opt.progress = [](const std::string& stage, double f) {
-        std::cerr << "[symcorr] " << stage << " " << std::fixed << std::setprecision(0) << 100 * f << "%" << std::endl;
-      };
+      opt.progress = stderr_progress();
 
     StageTimings timings;
     ScopedStageTimer t_read(timings, "read");
