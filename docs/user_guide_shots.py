@@ -15,7 +15,6 @@ import traceback
 import bpy
 
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), ".."))
-sys.path.insert(0, os.path.join(ROOT, "addon"))
 args = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
 MESHES = args[0]
 OUT = args[1] if len(args) > 1 else os.path.join(ROOT, "docs", "images")
@@ -86,11 +85,37 @@ def select(objs, active):
     bpy.context.view_layer.objects.active = active
 
 
+def preferences_shot(name):
+    """Edit > Preferences > Add-ons filtered to SymCorr, as a separate window's screenshot."""
+    import addon_utils
+
+    bpy.context.preferences.active_section = 'ADDONS'
+    bpy.context.window_manager.addon_search = "SymCorr"
+    for mod in addon_utils.modules():
+        if mod.__name__ == "symcorr_blender":
+            addon_utils.module_bl_info(mod)["show_expanded"] = True
+    bpy.ops.screen.userpref_show()
+    yield 1.5
+    window = bpy.context.window_manager.windows[-1]
+    area = window.screen.areas[0]
+    with bpy.context.temp_override(window=window, screen=window.screen, area=area):
+        bpy.ops.screen.screenshot(filepath=os.path.join(OUT, name))
+    print(f"[shots] wrote {os.path.join(OUT, name)}", flush=True)
+    with bpy.context.temp_override(window=window):
+        bpy.ops.wm.window_close()
+    yield 0.5
+
+
 def steps():
+    import addon_utils
+
+    if addon_utils.enable("symcorr_blender", default_set=True) is None:  # the installed copy
+        raise RuntimeError("the add-on is not installed in BLENDER_USER_SCRIPTS")
     import symcorr_blender
     from symcorr_blender import cli
 
-    symcorr_blender.register()
+    yield 1.0
+    yield from preferences_shot("ug_install.png")
     for o in list(bpy.data.objects):
         bpy.data.objects.remove(o)
     sc = symcorr_blender.native.load()

@@ -89,9 +89,12 @@ class SYMCORR_PT_main(bpy.types.Panel):
         row = box.row(align=True)
         row.operator("symcorr.draw_links")
         row.operator("symcorr.clear", text="Clear")
-        row = box.row(align=True)
-        row.operator("symcorr.transfer", text="Transfer Weights", icon='MOD_DATA_TRANSFER')
-        row.operator("symcorr.transfer_rig", text="Transfer Rig", icon='ARMATURE_DATA')
+
+        box = layout.box()
+        box.label(text="Transfer (source → active)", icon='MOD_DATA_TRANSFER')
+        col = box.column(align=True)
+        col.operator("symcorr.transfer", text="Weights & Attributes")
+        col.operator("symcorr.transfer_rig", text="Rig & Motion", icon='ARMATURE_DATA')
 
         links_obj = _links_object(context)
         if links_obj is not None and len(links_obj.symcorr_links):

@@ -32,7 +32,7 @@ from ._native import (  # noqa: F401
     write_skeleton_obj,
 )
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
 
 
 def skeleton_of_file(path, **options):
