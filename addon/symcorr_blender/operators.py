@@ -27,6 +27,21 @@ def _leave_edit_mode(context):
         bpy.ops.object.mode_set(mode='OBJECT')
 
 
+def selection(context):
+    """Selected objects of the view layer, read from the selection flags themselves.
+
+    ``context.selected_objects`` can lag behind ``select_set`` in scripts (right after loading
+    a file it is empty until the next redraw); the flags are always current.
+    """
+    layer = context.view_layer
+    return [o for o in layer.objects if o.select_get(view_layer=layer)] if layer else []
+
+
+def has_selection(context):
+    layer = context.view_layer
+    return layer is not None and any(o.select_get(view_layer=layer) for o in layer.objects)
+
+
 def _mesh_of(obj):
     """The mesh an object stands for: itself, or the parent of a skeleton object."""
     if obj is not None and obj.get("symcorr_role") == "skeleton" and obj.parent is not None:
@@ -35,7 +50,7 @@ def _mesh_of(obj):
 
 
 def _selected_meshes(context):
-    objs = [_mesh_of(o) for o in context.selected_objects]
+    objs = [_mesh_of(o) for o in selection(context)]
     seen, out = set(), []
     for o in objs:
         if o is not None and o.name not in seen:
@@ -99,7 +114,7 @@ class SYMCORR_OT_extract_skeleton(GuardedOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bool(context.selected_objects)
+        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -129,7 +144,7 @@ class SYMCORR_OT_update_skeleton(GuardedOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bool(context.selected_objects) or context.active_object is not None
+        return has_selection(context) or context.active_object is not None
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -204,7 +219,7 @@ class SYMCORR_OT_show_structure(GuardedOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bool(context.selected_objects)
+        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -233,7 +248,7 @@ class SYMCORR_OT_match_selected(GuardedOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bool(context.selected_objects)
+        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -258,7 +273,7 @@ class SYMCORR_OT_match_selected(GuardedOperator, bpy.types.Operator):
 def selected_pair(context):
     """(source, target) from the selection: exactly two meshes, the active one is the target."""
     objs = []
-    for o in context.selected_objects:  # a selected skeleton object stands for its mesh
+    for o in selection(context):  # a selected skeleton object stands for its mesh
         o = _mesh_of(o)
         if o.get("symcorr_role") is None and o not in objs:
             objs.append(o)
@@ -283,7 +298,7 @@ class SYMCORR_OT_draw_links(GuardedOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bool(context.selected_objects)
+        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -336,7 +351,7 @@ class SYMCORR_OT_transfer(GuardedOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bool(context.selected_objects)
+        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -365,7 +380,7 @@ class SYMCORR_OT_transfer_rig(GuardedOperator, bpy.types.Operator):
 
     @classmethod
     def poll(cls, context):
-        return bool(context.selected_objects)
+        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
