@@ -77,6 +77,36 @@ def _skipped_note(skipped):
     return f" (skipped, not meshes: {', '.join(skipped)})" if skipped else ""
 
 
+def _active_mesh(context):
+    """(mesh object, V, F) of the active object (a skeleton object stands for its mesh)."""
+    _leave_edit_mode(context)
+    obj = _mesh_of(context.active_object)
+    V, F = mesh_data.mesh_arrays(obj)
+    return obj, V, F
+
+
+def _pair_with_result(context):
+    """(source, target, stored result) of the selected pair; InputError when there is no match yet."""
+    _leave_edit_mode(context)
+    source, target = selected_pair(context)
+    result = links.stored_result(source, target)
+    if result is None:
+        raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}': run Match Selected")
+    return source, target, result
+
+
+class NeedsSelection:
+    @classmethod
+    def poll(cls, context):
+        return has_selection(context)
+
+
+class NeedsActive:
+    @classmethod
+    def poll(cls, context):
+        return context.active_object is not None
+
+
 class GuardedOperator:
     """Mixin: ``run(context)`` does the work; errors are reported, not raised."""
 
@@ -106,15 +136,11 @@ class GuardedOperator:
         return {'CANCELLED'}
 
 
-class SYMCORR_OT_extract_skeleton(GuardedOperator, bpy.types.Operator):
+class SYMCORR_OT_extract_skeleton(NeedsSelection, GuardedOperator, bpy.types.Operator):
     """Extract the curve skeleton of each selected mesh into an editable wire object <name>.skeleton"""
 
     bl_idname = "symcorr.extract_skeleton"
     bl_label = "Extract Skeleton"
-
-    @classmethod
-    def poll(cls, context):
-        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -161,7 +187,7 @@ class SYMCORR_OT_update_skeleton(GuardedOperator, bpy.types.Operator):
         return "updated " + "; ".join(out)
 
 
-class SYMCORR_OT_import_skeleton(GuardedOperator, ImportHelper, bpy.types.Operator):
+class SYMCORR_OT_import_skeleton(NeedsActive, GuardedOperator, ImportHelper, bpy.types.Operator):
     """Import a skeleton file (symcorr.skeleton/1 JSON) for the active mesh"""
 
     bl_idname = "symcorr.import_skeleton"
@@ -169,14 +195,8 @@ class SYMCORR_OT_import_skeleton(GuardedOperator, ImportHelper, bpy.types.Operat
     filename_ext = ".json"
     filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
 
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None
-
     def run(self, context):
-        _leave_edit_mode(context)
-        obj = _mesh_of(context.active_object)
-        V, F = mesh_data.mesh_arrays(obj)
+        obj, V, F = _active_mesh(context)
         if not os.path.isfile(self.filepath):
             raise mesh_data.InputError(f"no such file: {self.filepath}")
         sc = engine.module()
@@ -190,7 +210,7 @@ class SYMCORR_OT_import_skeleton(GuardedOperator, ImportHelper, bpy.types.Operat
                 + (" (vertex map recomputed for this mesh)" if remapped else ""))
 
 
-class SYMCORR_OT_export_skeleton(GuardedOperator, ExportHelper, bpy.types.Operator):
+class SYMCORR_OT_export_skeleton(NeedsActive, GuardedOperator, ExportHelper, bpy.types.Operator):
     """Export the (edited) skeleton of the active mesh as a symcorr.skeleton/1 JSON file"""
 
     bl_idname = "symcorr.export_skeleton"
@@ -198,28 +218,18 @@ class SYMCORR_OT_export_skeleton(GuardedOperator, ExportHelper, bpy.types.Operat
     filename_ext = ".json"
     filter_glob: StringProperty(default="*.json", options={'HIDDEN'})
 
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None
-
     def run(self, context):
-        _leave_edit_mode(context)
-        obj = _mesh_of(context.active_object)
-        V, F = mesh_data.mesh_arrays(obj)
+        obj, V, F = _active_mesh(context)
         s, _ = skeleton_object.read_skeleton_object(obj, engine.module(), V, F)
         engine.module().write_skeleton(self.filepath, s, obj.name)
         return f"{obj.name}: wrote {s.n_nodes} nodes to {self.filepath}"
 
 
-class SYMCORR_OT_show_structure(GuardedOperator, bpy.types.Operator):
+class SYMCORR_OT_show_structure(NeedsSelection, GuardedOperator, bpy.types.Operator):
     """Draw feature nodes (by kind), symmetry pairs, core paths and weak connecters of each selected mesh"""
 
     bl_idname = "symcorr.show_structure"
     bl_label = "Show Structure"
-
-    @classmethod
-    def poll(cls, context):
-        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -240,15 +250,11 @@ class SYMCORR_OT_show_structure(GuardedOperator, bpy.types.Operator):
         return "; ".join(out) + _skipped_note(skipped)
 
 
-class SYMCORR_OT_match_selected(GuardedOperator, bpy.types.Operator):
+class SYMCORR_OT_match_selected(NeedsSelection, GuardedOperator, bpy.types.Operator):
     """Match the two selected meshes (the active one is the target) with the panel's options"""
 
     bl_idname = "symcorr.match_selected"
     bl_label = "Match Selected"
-
-    @classmethod
-    def poll(cls, context):
-        return has_selection(context)
 
     def run(self, context):
         _leave_edit_mode(context)
@@ -290,37 +296,25 @@ def selected_pair(context):
     return source, target
 
 
-class SYMCORR_OT_draw_links(GuardedOperator, bpy.types.Operator):
+class SYMCORR_OT_draw_links(NeedsSelection, GuardedOperator, bpy.types.Operator):
     """Draw the stored match of the two selected meshes as a links object in the SymCorr collection"""
 
     bl_idname = "symcorr.draw_links"
     bl_label = "Draw Links"
 
-    @classmethod
-    def poll(cls, context):
-        return has_selection(context)
-
     def run(self, context):
-        _leave_edit_mode(context)
-        source, target = selected_pair(context)
-        result = links.stored_result(source, target)
-        if result is None:
-            raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}': run Match Selected")
+        source, target, result = _pair_with_result(context)
         obj = links.draw_links(context, source, target, result, context.scene.symcorr.show_labels)
         return f"{obj.name}: {len(obj.data.edges)} links"
 
 
-class SYMCORR_OT_inspect_link(GuardedOperator, bpy.types.Operator):
+class SYMCORR_OT_inspect_link(NeedsActive, GuardedOperator, bpy.types.Operator):
     """Highlight one link's two nodes and show its score and kinds (index -1: the selected edge)"""
 
     bl_idname = "symcorr.inspect_link"
     bl_label = "Inspect Link"
 
     index: IntProperty(name="Link", default=-1, min=-1)
-
-    @classmethod
-    def poll(cls, context):
-        return context.active_object is not None
 
     def run(self, context):
         obj = context.active_object
@@ -339,7 +333,7 @@ class SYMCORR_OT_inspect_link(GuardedOperator, bpy.types.Operator):
         return inspection.describe(obj, index)
 
 
-class SYMCORR_OT_transfer(GuardedOperator, bpy.types.Operator):
+class SYMCORR_OT_transfer(NeedsSelection, GuardedOperator, bpy.types.Operator):
     """Copy vertex groups (skin weights) and point attributes from the source to the target (active)
     through the stored match"""
 
@@ -349,16 +343,8 @@ class SYMCORR_OT_transfer(GuardedOperator, bpy.types.Operator):
     vertex_groups: BoolProperty(name="Vertex groups", default=True, description="Skin weights and other groups")
     attributes: BoolProperty(name="Attributes", default=True, description="Generic per-vertex attributes")
 
-    @classmethod
-    def poll(cls, context):
-        return has_selection(context)
-
     def run(self, context):
-        _leave_edit_mode(context)
-        source, target = selected_pair(context)
-        result = links.stored_result(source, target)
-        if result is None:
-            raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}': run Match Selected")
+        source, target, result = _pair_with_result(context)
         vmap, residual = transfer.vertex_map(engine.module(), source, target, result)
         groups = transfer.transfer_vertex_groups(source, target, vmap) if self.vertex_groups else []
         attrs = transfer.transfer_attributes(source, target, vmap) if self.attributes else []
@@ -368,7 +354,7 @@ class SYMCORR_OT_transfer(GuardedOperator, bpy.types.Operator):
                 f"(landmarks: {len(result['matches'])}, median residual {float(np.median(residual)):.3f})")
 
 
-class SYMCORR_OT_transfer_rig(GuardedOperator, bpy.types.Operator):
+class SYMCORR_OT_transfer_rig(NeedsSelection, GuardedOperator, bpy.types.Operator):
     """Copy the source's armature onto the target (joints moved through the match), with skin weights
     and the source rig's action"""
 
@@ -378,16 +364,8 @@ class SYMCORR_OT_transfer_rig(GuardedOperator, bpy.types.Operator):
     weights: BoolProperty(name="Skin weights", default=True, description="Copy the vertex groups too")
     motion: BoolProperty(name="Motion", default=True, description="Assign the source rig's action to the new rig")
 
-    @classmethod
-    def poll(cls, context):
-        return has_selection(context)
-
     def run(self, context):
-        _leave_edit_mode(context)
-        source, target = selected_pair(context)
-        result = links.stored_result(source, target)
-        if result is None:
-            raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}': run Match Selected")
+        source, target, result = _pair_with_result(context)
         rig, n_bones, groups = rig_transfer.transfer_rig(context, engine.module(), source, target, result,
                                                          self.weights, self.motion)
         action = rig.animation_data.action.name if rig.animation_data and rig.animation_data.action else "none"
