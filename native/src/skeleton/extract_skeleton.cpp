@@ -1,7 +1,6 @@
 #include "symcorr/skeleton/extract_skeleton.h"
 
 #include <algorithm>
-#include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
@@ -242,41 +241,7 @@ int join_parts(Skeleton& s) {
 
 }  // namespace
 
-namespace {
-
-SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const SkeletonOptions& opt);
-
-}  // namespace
-
 SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions& opt) {
-  // Scale invariance: CGAL's contraction and the decimation have absolute tolerances, so a
-  // 1e-6-sized copy of a mesh used to give a coarser skeleton (71 instead of 194 nodes on the
-  // generated humanoid). Work on a copy centred at the bounding-box centre of the referenced
-  // vertices and scaled to a unit diagonal; map positions, radii and areas back.
-  const MeshReport report = validate_mesh(mesh);  // throws on unusable input
-  const double D = report.bbox_diagonal;
-  if (!(D > 0.0) || !std::isfinite(D)) return extract_skeleton_normalized(mesh, opt);
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::RowVector3d hi = -lo;
-  for (int f = 0; f < mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      lo = lo.cwiseMin(mesh.V.row(mesh.F(f, k)));
-      hi = hi.cwiseMax(mesh.V.row(mesh.F(f, k)));
-    }
-  const Eigen::RowVector3d centre = 0.5 * (lo + hi);
-  TriangleMesh unit = mesh;
-  unit.V = (mesh.V.rowwise() - centre) / D;
-  SkeletonResult res = extract_skeleton_normalized(unit, opt);
-  res.skeleton.positions = (res.skeleton.positions * D).rowwise() + centre;
-  res.skeleton.radius *= D;
-  for (auto& c : res.components) c.area *= D * D;
-  res.mesh_report = report;
-  return res;
-}
-
-namespace {
-
-SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const SkeletonOptions& opt) {
   SkeletonResult res;
   ScopedStageTimer t_val(res.timings, "validate");
   res.mesh_report = validate_mesh(mesh);
@@ -423,7 +388,5 @@ SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const Skele
   res.skeleton = std::move(all);
   return res;
 }
-
-}  // namespace
 
 }  // namespace symcorr

@@ -250,31 +250,3 @@ TEST(ExtractSkeletonTest, exception_of_the_progress_callback_is_not_a_skeleton_f
   EXPECT_THROW(extract_skeleton(make_quadruped(), opt), Cancelled);
   EXPECT_GT(calls, 1);
 }
-
-namespace symcorr {
-namespace {
-
-TEST(ExtractSkeletonTest, result_does_not_depend_on_scale_or_position) {
-  // CGAL's contraction and the decimation have absolute tolerances; extraction works on a
-  // unit-size copy, so a scaled and moved mesh gives the same skeleton, scaled and moved.
-  ShapeOptions o;
-  o.voxel_size = 0.035;
-  const TriangleMesh base = make_humanoid(o);
-  const SkeletonResult ref = extract_skeleton(base);
-  for (double s : {1e-6, 1e-3, 1e3, 1e6}) {
-    TriangleMesh m = base;
-    const Eigen::RowVector3d shift(3.0 * s, -2.0 * s, 0.5 * s);
-    m.V = (base.V * s).rowwise() + shift;
-    const SkeletonResult r = extract_skeleton(m);
-    ASSERT_EQ(r.skeleton.n_nodes(), ref.skeleton.n_nodes()) << "scale " << s;
-    ASSERT_EQ(r.skeleton.edges, ref.skeleton.edges) << "scale " << s;
-    EXPECT_EQ(r.skeleton.vertex_node, ref.skeleton.vertex_node) << "scale " << s;
-    const Eigen::MatrixXd back = (r.skeleton.positions.rowwise() - shift) / s;
-    EXPECT_LT((back - ref.skeleton.positions).cwiseAbs().maxCoeff(), 1e-6) << "scale " << s;
-    EXPECT_NEAR(r.skeleton.radius.mean() / s, ref.skeleton.radius.mean(), 1e-6) << "scale " << s;
-    EXPECT_NEAR(r.mesh_report.bbox_diagonal / s, ref.mesh_report.bbox_diagonal, 1e-6 * ref.mesh_report.bbox_diagonal);
-  }
-}
-
-}  // namespace
-}  // namespace symcorr
