@@ -190,11 +190,20 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     cent[i] = c ? s / c : 0.0;
     part_max[S.structure.part[i]] = std::max(part_max[S.structure.part[i]], cent[i]);
   }
-  // Trunk distance normalized by the maximum within the same dominating core path.
-  std::vector<double> td_max(S.structure.core_paths.size(), 0.0);
+  // Trunk distance normalized by the maximum within the same dominating core path; with
+  // `trunk_by_paired` the maximum over the features that have a symmetric partner (the paired
+  // limbs both shapes share), so that one long unpaired branch (a tail) does not rescale the rest.
+  std::vector<double> td_max(S.structure.core_paths.size(), 0.0), td_paired(S.structure.core_paths.size(), 0.0);
   for (int i = 0; i < N; ++i)
-    if (S.structure.core_of[i] >= 0 && std::isfinite(S.structure.trunk_distance[i]))
-      td_max[S.structure.core_of[i]] = std::max(td_max[S.structure.core_of[i]], S.structure.trunk_distance[i]);
+    if (S.structure.core_of[i] >= 0 && std::isfinite(S.structure.trunk_distance[i])) {
+      const int c = S.structure.core_of[i];
+      td_max[c] = std::max(td_max[c], S.structure.trunk_distance[i]);
+      if (S.feature_of_node[i] >= 0 && S.symmetry.partner_of(i) >= 0)
+        td_paired[c] = std::max(td_paired[c], S.structure.trunk_distance[i]);
+    }
+  if (opt.trunk_by_paired)
+    for (size_t c = 0; c < td_max.size(); ++c)
+      if (td_paired[c] > 0) td_max[c] = td_paired[c];
   S.centricity.resize(F);
   S.trunk.resize(F);
   S.part.resize(F);
@@ -292,13 +301,24 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     // x* = argmin_x d_a(x) + d_b(x) + d_c(x): an intrinsic point where the three distance
     // gradients spread out. h = n·(g_a×g_b + g_b×g_c + g_c×g_a), with g the unit gradients
     // at x*. Junction surface vertices are not corresponding points (front or back of the
-    // torso), so triples with a junction are left at 0 (not used by the test).
+    // torso), so triples with a junction are left at 0 (not used by the test) -- except, with
+    // `orientation_paired_junctions`, a non-core junction with a symmetric partner (a hand with
+    // fingers at the far end of an arm): it is an extremity of the body, far from the centres.
     std::vector<std::vector<int>> faces_at(mesh.n_vertices());
     for (int fi = 0; fi < mesh.n_faces(); ++fi)
       for (int k = 0; k < 3; ++k) faces_at[mesh.F(fi, k)].push_back(fi);
     std::vector<int> ends;
-    for (int f = 0; f < F; ++f)
+    std::vector<bool> is_core(N, false);
+    for (int c : S.structure.core_nodes) is_core[c] = true;
+    for (int f = 0; f < F; ++f) {
+      const int v = S.features[f].node;
       if (S.features[f].kind == NodeKind::End) ends.push_back(f);
+      else if (opt.orientation_paired_junctions && S.features[f].kind == NodeKind::Junction && !is_core[v] &&
+               S.symmetry.partner_of(v) >= 0)
+        ends.push_back(f);  // a hand with fingers: the far end of a symmetric limb
+    }
+    S.orientation_node.assign(F, false);
+    for (int f : ends) S.orientation_node[f] = true;
     std::vector<Eigen::MatrixX3d> grads(F);
     for (int f : ends) grads[f] = heat.face_gradients(D.col(f));
     auto unit_at = [&](const Eigen::MatrixX3d& g, int v) {

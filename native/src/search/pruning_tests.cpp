@@ -147,7 +147,9 @@ bool test_spatial(const SearchContext& c, int p, int q) {
 
 bool test_orientation(const SearchContext& c, int p, int q) {
   if (!c.P.oriented || !c.Q.oriented || c.matched.size() < 2) return true;
-  if (c.P.features[p].kind != NodeKind::End || c.Q.features[q].kind != NodeKind::End) return true;
+  if (p >= static_cast<int>(c.P.orientation_node.size()) || q >= static_cast<int>(c.Q.orientation_node.size()))
+    return true;  // a shape prepared without orientation frames
+  if (!c.P.orientation_node[p] || !c.Q.orientation_node[q]) return true;
   int agree = 0, disagree = 0;
   const double conf = c.opt.orientation_confidence;
   const int k = static_cast<int>(c.matched.size());

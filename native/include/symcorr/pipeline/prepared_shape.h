@@ -35,6 +35,14 @@ struct PrepareOptions {
   DiagnosisOptions diagnosis;          ///< diagnosis switches
   SkeletonEmbeddingOptions embedding;  ///< MDS options (the thesis uses 20 SMACOF iterations; default 100)
   ICOptions ic;                        ///< fuzzy-geodesic table options
+  /// Trunk distance (eq. 3.2) normalization: true (default) divides by the largest trunk distance
+  /// among the features of the same core path that have a symmetric partner (the paired limbs,
+  /// which both shapes share), falling back to the largest of all when none has a partner; false
+  /// divides by the largest of all (thesis), which one long unpaired branch (a tail) dominates.
+  bool trunk_by_paired = true;
+  /// Orientation test: a junction feature with a symmetric partner that is not a core node (a hand
+  /// with fingers at the far end of an arm) takes part in handedness triples like an end; default on.
+  bool orientation_paired_junctions = true;
   ProgressCallback progress;           ///< optional progress callback
 };
 
@@ -60,7 +68,8 @@ struct PreparedShape {
   std::vector<int> part;                     ///< #F sub-skeleton of each feature
   std::vector<double> part_share;            ///< #F skeleton length of the feature's sub-skeleton / the longest one
   std::shared_ptr<IntersectionConfiguration> ic;  ///< fuzzy-geodesic table over the features' surface vertices
-  std::vector<double> handedness;            ///< #F³ handedness of end-feature triples at their geodesic centre (0 otherwise)
+  std::vector<double> handedness;            ///< #F³ handedness of triples of orientation nodes at their geodesic centre (0 otherwise)
+  std::vector<bool> orientation_node;        ///< #F feature takes part in handedness triples (ends; paired non-core junctions)
   bool oriented = true;                      ///< false when the surface orientation could not be made consistent
   bool orientation_flipped = false;          ///< the mesh was inward-facing; handedness was negated
   std::vector<std::string> messages;         ///< notes (repairs, orientation, ...)
