@@ -94,7 +94,7 @@ void bind_skeleton(py::module_& m) {
       "extract_skeleton",
       [](const py::object& V, const py::object& F, const std::string& proxy, int target_vertices,
          double spur_ratio, double merge_ratio, double min_component_area_ratio, bool medially_centered,
-         double quality, int max_iterations, const py::object& progress) {
+         double quality, int max_iterations, const py::object& progress, bool canonical_frame) {
         const TriangleMesh mesh = mesh_from_arrays(V, F);
         SkeletonOptions opt;
         if (proxy == "auto") opt.proxy_mode = ProxyMode::Auto;
@@ -107,6 +107,7 @@ void bind_skeleton(py::module_& m) {
         opt.mcf.is_medially_centered = medially_centered;
         opt.mcf.quality_speed_tradeoff = quality;
         opt.mcf.max_iterations = max_iterations;
+        opt.canonical_frame = canonical_frame;
         if (!progress.is_none()) {
           py::object cb = progress;
           opt.progress = [cb](const std::string& stage, double f) {
@@ -139,7 +140,7 @@ void bind_skeleton(py::module_& m) {
       py::arg("vertices"), py::arg("faces"), py::arg("proxy") = "auto", py::arg("target_vertices") = 3000,
       py::arg("spur_ratio") = 0.01, py::arg("merge_ratio") = 0.004, py::arg("min_component_area_ratio") = 0.01,
       py::arg("medially_centered") = true, py::arg("quality") = 0.1, py::arg("max_iterations") = 500,
-      py::arg("progress") = py::none(),
+      py::arg("progress") = py::none(), py::arg("canonical_frame") = false,
       "Extract the curve skeleton; returns (Skeleton, info dict with timings_ms, messages, components).");
 }
 

@@ -1,6 +1,7 @@
 #include "symcorr/skeleton/extract_skeleton.h"
 
 #include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <map>
@@ -241,7 +242,44 @@ int join_parts(Skeleton& s) {
 
 }  // namespace
 
+namespace {
+
+SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const SkeletonOptions& opt);
+
+/// Grid of the working copy: 2^-20 of the bounding-box diagonal.
+constexpr double kQuantization = 1.0 / (1 << 20);
+
+}  // namespace
+
 SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions& opt) {
+  // Option canonical_frame. The contraction and the decimation react to rounding: a copy of a mesh
+  // moved by 0.1 (or scaled by 100) gives another skeleton (SHREC ant 81: 306 vs 299 nodes), and at tiny scales CGAL's
+  // absolute tolerances coarsen it (a 1e-6-sized humanoid: 71 instead of 194 nodes). So every
+  // extraction runs on a working copy in bounding-box units — (V - min corner) / diagonal — snapped to
+  // a 2^-20 grid: moved and scaled copies give bit-identical working copies (but for coordinates on
+  // a grid boundary), hence the same skeleton, mapped back to the mesh's frame.
+  if (!opt.canonical_frame) return extract_skeleton_normalized(mesh, opt);
+  const MeshReport report = validate_mesh(mesh);  // throws on unusable input
+  const double D = report.bbox_diagonal;
+  if (!(D > 0.0) || !std::isfinite(D)) return extract_skeleton_normalized(mesh, opt);
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(mesh.V.row(mesh.F(f, k)));
+  TriangleMesh unit = mesh;
+  unit.V = (((mesh.V.rowwise() - lo) / D).array() / kQuantization).round() * kQuantization;
+  for (Eigen::Index i = 0; i < unit.V.size(); ++i)
+    if (!std::isfinite(unit.V.data()[i])) unit.V.data()[i] = 0.0;  // unreferenced vertices far away
+  SkeletonResult res = extract_skeleton_normalized(unit, opt);
+  res.skeleton.positions = (res.skeleton.positions * D).rowwise() + lo;
+  res.skeleton.radius *= D;
+  for (auto& c : res.components) c.area *= D * D;
+  res.mesh_report = report;
+  return res;
+}
+
+namespace {
+
+SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const SkeletonOptions& opt) {
   SkeletonResult res;
   ScopedStageTimer t_val(res.timings, "validate");
   res.mesh_report = validate_mesh(mesh);
@@ -388,5 +426,7 @@ SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions&
   res.skeleton = std::move(all);
   return res;
 }
+
+}  // namespace
 
 }  // namespace symcorr

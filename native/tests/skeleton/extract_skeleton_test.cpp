@@ -250,3 +250,33 @@ TEST(ExtractSkeletonTest, exception_of_the_progress_callback_is_not_a_skeleton_f
   EXPECT_THROW(extract_skeleton(make_quadruped(), opt), Cancelled);
   EXPECT_GT(calls, 1);
 }
+
+namespace symcorr {
+namespace {
+
+TEST(ExtractSkeletonTest, canonical_frame_gives_the_same_skeleton_for_moved_and_scaled_copies) {
+  ShapeOptions o;
+  o.voxel_size = 0.035;
+  const TriangleMesh base = make_humanoid(o);
+  SkeletonOptions opt;
+  opt.canonical_frame = true;
+  const SkeletonResult ref = extract_skeleton(base, opt);
+  for (double s : {1e-6, 0.37, 100.0, 1e6}) {
+    TriangleMesh m = base;
+    const Eigen::RowVector3d shift(3.1 * s, -2.0 * s, 0.1);
+    m.V = (base.V * s).rowwise() + shift;
+    const SkeletonResult r = extract_skeleton(m, opt);
+    ASSERT_EQ(r.skeleton.edges, ref.skeleton.edges) << "scale " << s;
+    EXPECT_EQ(r.skeleton.vertex_node, ref.skeleton.vertex_node) << "scale " << s;
+    const Eigen::MatrixXd back = (r.skeleton.positions.rowwise() - shift) / s;
+    EXPECT_LT((back - ref.skeleton.positions).cwiseAbs().maxCoeff(), 1e-6) << "scale " << s;
+    EXPECT_NEAR(r.skeleton.radius.mean() / s, ref.skeleton.radius.mean(), 1e-6) << "scale " << s;
+  }
+  // without the option a 1e-6-sized copy is coarsened by CGAL's absolute tolerances
+  TriangleMesh tiny = base;
+  tiny.V *= 1e-6;
+  EXPECT_LT(extract_skeleton(tiny).skeleton.n_nodes(), ref.skeleton.n_nodes());
+}
+
+}  // namespace
+}  // namespace symcorr
