@@ -213,7 +213,7 @@ def run_match(args):
         for obj, sk_path in ((src, args.source_skeleton), (tgt, args.target_skeleton)):
             if sk_path:
                 s = sc.read_skeleton(sk_path)
-                V, F = sc.read_mesh(args.source if obj is src else args.target)
+                V, F = _sub("mesh_data").mesh_arrays(obj)  # the mesh just imported, not the file again
                 if len(s.vertex_node) != len(V):
                     s.remap(V, F)
                 skeleton_object.write_skeleton_object(obj, s)

@@ -2,7 +2,7 @@
 
 Bone joints lie inside the mesh, so they are carried by the surface around them: for each
 joint, its ``ring`` (the k nearest source vertices) is mapped to the target by the dense
-landmark map (``symcorr.landmark_map``, source → target); the target joint is the mapped
+landmark map (``symcorr.landmark_maps``, source → target); the target joint is the mapped
 ring's centroid plus the joint's offset from its own ring centroid, scaled by the ratio of
 the two rings' spreads. The new armature ``<target>.rig`` is a copy of the source armature
 (bone names, hierarchy, rolls, constraints) with moved joints, placed at the target's
@@ -24,13 +24,6 @@ def source_armature(mesh_obj):
     if mesh_obj.parent is not None and mesh_obj.parent.type == 'ARMATURE':
         return mesh_obj.parent
     return None
-
-
-def _local_vertices(obj):
-    n = len(obj.data.vertices)
-    P = np.empty(n * 3)
-    obj.data.vertices.foreach_get("co", P)
-    return P.reshape(n, 3)
 
 
 def map_points(points, VS, VT, forward):
@@ -56,14 +49,7 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     arm = source_armature(source)
     if arm is None:
         raise mesh_data.InputError(f"'{source.name}' has no armature (Armature modifier or armature parent)")
-    pairs = transfer.landmark_pairs(result)
-    if len(pairs) < 3:
-        raise mesh_data.InputError(f"the match has {len(pairs)} pairs: a rig transfer needs at least 3")
-    VS_arr, FS = mesh_data.mesh_arrays(source)
-    VT_arr, FT = mesh_data.mesh_arrays(target)
-    forward, _ = sc.landmark_map(VT_arr, FT, VS_arr, FS, [(t, s) for s, t in pairs])  # source vertex → target
-    forward = np.asarray(forward, dtype=np.int64)
-    VS, VT = _local_vertices(source), _local_vertices(target)
+    backward, forward, VS, VT = transfer.vertex_maps(sc, source, target, result, "a rig transfer")
 
     # joints in source-local coordinates
     to_source = source.matrix_world.inverted() @ arm.matrix_world
@@ -111,7 +97,6 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
 
     groups = []
     if weights:
-        backward, _ = transfer.vertex_map(sc, source, target, result)  # target vertex → source vertex
         groups = transfer.transfer_vertex_groups(source, target, backward)
     mod = next((m for m in target.modifiers if m.type == 'ARMATURE' and m.name == "SymCorr rig"), None)
     if mod is None:

@@ -21,18 +21,32 @@ def landmark_pairs(result):
     return [(S[m["source"]]["surface_vertex"], T[m["target"]]["surface_vertex"]) for m in result["matches"]]
 
 
-def vertex_map(sc, source, target, result):
-    """Dense map target vertex → source vertex (numpy int array) and its residuals."""
+def _checked_inputs(source, target, result, what="a transfer"):
+    """Landmark pairs and mesh arrays of a stored match; InputError when they no longer fit."""
     pairs = landmark_pairs(result)
     if len(pairs) < 3:
-        raise mesh_data.InputError(f"the match has {len(pairs)} pairs: a transfer needs at least 3")
+        raise mesh_data.InputError(f"the match has {len(pairs)} pairs: {what} needs at least 3")
     VS, FS = mesh_data.mesh_arrays(source)
     VT, FT = mesh_data.mesh_arrays(target)
     if result["source"].get("vertex_count", len(VS)) != len(VS) or \
             result["target"].get("vertex_count", len(VT)) != len(VT):
         raise mesh_data.InputError("the meshes changed since they were matched: run Match Selected again")
+    return pairs, VS, FS, VT, FT
+
+
+def vertex_map(sc, source, target, result):
+    """Dense map target vertex → source vertex (numpy int array) and its residuals."""
+    pairs, VS, FS, VT, FT = _checked_inputs(source, target, result)
     m, residual = sc.landmark_map(VS, FS, VT, FT, pairs)
     return np.asarray(m, dtype=np.int64), np.asarray(residual)
+
+
+def vertex_maps(sc, source, target, result, what="a transfer"):
+    """Both dense maps from one descriptor computation, plus the local vertex arrays:
+    ``(target → source, source → target, VS, VT)``."""
+    pairs, VS, FS, VT, FT = _checked_inputs(source, target, result, what)
+    to_source, to_target = sc.landmark_maps(VS, FS, VT, FT, pairs)
+    return np.asarray(to_source, dtype=np.int64), np.asarray(to_target, dtype=np.int64), VS, VT
 
 
 def transfer_vertex_groups(source, target, vmap):

@@ -22,6 +22,7 @@ from ._native import (  # noqa: F401
     extract_skeleton,
     icd,
     landmark_map,
+    landmark_maps,
     make_shape,
     read_mesh,
     read_skeleton,

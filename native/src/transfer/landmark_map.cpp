@@ -31,8 +31,32 @@ Descriptors descriptors(const TriangleMesh& mesh, const std::vector<int>& landma
 
 }  // namespace
 
-LandmarkMap landmark_vertex_map(const TriangleMesh& source, const TriangleMesh& target,
-                                const std::vector<std::pair<int, int>>& pairs, const LandmarkMapOptions& options) {
+namespace {
+
+using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Descriptors, -1, nanoflann::metric_L2_Simple>;
+
+/// For every row of `query`, the nearest row of `data` and its distance.
+LandmarkMap nearest_rows(const Descriptors& data, const Descriptors& query) {
+  const Tree tree(static_cast<int>(data.cols()), std::cref(data), 16);
+  LandmarkMap out;
+  out.source_vertex.resize(query.rows());
+  out.residual.resize(query.rows());
+  std::vector<double> q(query.cols());
+  for (Eigen::Index v = 0; v < query.rows(); ++v) {
+    for (Eigen::Index c = 0; c < query.cols(); ++c) q[c] = query(v, c);
+    Eigen::Index index = 0;
+    double d2 = 0.0;
+    tree.query(q.data(), 1, &index, &d2);
+    out.source_vertex[v] = static_cast<int>(index);
+    out.residual[v] = std::sqrt(std::max(d2, 0.0));
+  }
+  return out;
+}
+
+/// Descriptor tables of both meshes from checked, de-duplicated landmark pairs.
+std::pair<Descriptors, Descriptors> landmark_descriptors(const TriangleMesh& source, const TriangleMesh& target,
+                                                         const std::vector<std::pair<int, int>>& pairs,
+                                                         const LandmarkMapOptions& options) {
   std::vector<int> ls, lt;
   std::set<std::pair<int, int>> seen;
   for (const auto& [s, t] : pairs) {
@@ -50,23 +74,21 @@ LandmarkMap landmark_vertex_map(const TriangleMesh& source, const TriangleMesh& 
   if (static_cast<int>(ls.size()) < options.min_landmarks)
     throw InvalidInputError("a dense map needs at least " + std::to_string(options.min_landmarks) +
                             " landmark pairs (got " + std::to_string(ls.size()) + ")");
-  const Descriptors ds = descriptors(source, ls);
-  const Descriptors dt = descriptors(target, lt);
-  using Tree = nanoflann::KDTreeEigenMatrixAdaptor<Descriptors, -1, nanoflann::metric_L2_Simple>;
-  const Tree tree(static_cast<int>(ds.cols()), std::cref(ds), 16);
-  LandmarkMap out;
-  out.source_vertex.resize(dt.rows());
-  out.residual.resize(dt.rows());
-  std::vector<double> query(dt.cols());
-  for (Eigen::Index v = 0; v < dt.rows(); ++v) {
-    for (Eigen::Index c = 0; c < dt.cols(); ++c) query[c] = dt(v, c);
-    Eigen::Index index = 0;
-    double d2 = 0.0;
-    tree.query(query.data(), 1, &index, &d2);
-    out.source_vertex[v] = static_cast<int>(index);
-    out.residual[v] = std::sqrt(std::max(d2, 0.0));
-  }
-  return out;
+  return {descriptors(source, ls), descriptors(target, lt)};
+}
+
+}  // namespace
+
+LandmarkMap landmark_vertex_map(const TriangleMesh& source, const TriangleMesh& target,
+                                const std::vector<std::pair<int, int>>& pairs, const LandmarkMapOptions& options) {
+  const auto [ds, dt] = landmark_descriptors(source, target, pairs, options);
+  return nearest_rows(ds, dt);
+}
+
+LandmarkMaps landmark_vertex_maps(const TriangleMesh& source, const TriangleMesh& target,
+                                  const std::vector<std::pair<int, int>>& pairs, const LandmarkMapOptions& options) {
+  const auto [ds, dt] = landmark_descriptors(source, target, pairs, options);
+  return {nearest_rows(ds, dt), nearest_rows(dt, ds)};
 }
 
 }  // namespace symcorr

@@ -69,6 +69,24 @@ TEST(LandmarkMap, MirroredLandmarksMapLeftToRight) {
   EXPECT_LT(wrong_side, 0.05 * off_midplane);
 }
 
+TEST(LandmarkMap, BothDirectionsEqualTheTwoSingleMaps) {
+  const TriangleMesh a = make_humanoid(coarse());
+  ShapeOptions finer = coarse();
+  finer.voxel_size = 0.03;
+  const TriangleMesh b = make_humanoid(finer);
+  std::vector<std::pair<int, int>> pairs, reversed;
+  for (int v : spread_vertices(a, 8)) {
+    Eigen::Index w = 0;
+    (b.V.rowwise() - a.V.row(v)).rowwise().squaredNorm().minCoeff(&w);
+    pairs.push_back({v, static_cast<int>(w)});
+    reversed.push_back({static_cast<int>(w), v});
+  }
+  const LandmarkMaps both = landmark_vertex_maps(a, b, pairs);
+  EXPECT_EQ(both.to_source.source_vertex, landmark_vertex_map(a, b, pairs).source_vertex);
+  EXPECT_EQ(both.to_target.source_vertex, landmark_vertex_map(b, a, reversed).source_vertex);
+  EXPECT_EQ(both.to_target.source_vertex.size(), a.V.rows());
+}
+
 TEST(LandmarkMap, BadInput) {
   const TriangleMesh m = make_humanoid(coarse());
   EXPECT_THROW(landmark_vertex_map(m, m, {{0, 0}, {1, 1}}), InvalidInputError);

@@ -37,4 +37,16 @@ LandmarkMap landmark_vertex_map(const TriangleMesh& source, const TriangleMesh& 
                                 const std::vector<std::pair<int, int>>& pairs,
                                 const LandmarkMapOptions& options = {});
 
+/// Both directions of `landmark_vertex_map` from one set of descriptors (the heat-method
+/// solves, the expensive part, are done once per mesh).
+struct LandmarkMaps {
+  LandmarkMap to_source;  ///< #V_target: source vertex of each target vertex
+  LandmarkMap to_target;  ///< #V_source: target vertex of each source vertex (`source_vertex` holds target ids)
+};
+
+/// \brief `landmark_vertex_map` in both directions; same checks and errors.
+LandmarkMaps landmark_vertex_maps(const TriangleMesh& source, const TriangleMesh& target,
+                                  const std::vector<std::pair<int, int>>& pairs,
+                                  const LandmarkMapOptions& options = {});
+
 }  // namespace symcorr
