@@ -233,11 +233,32 @@ class Runner:
         self.args = args
         self.tmpdir = tmpdir
         self.meshes = {}  # key -> MeshData
-        self.prepared = {}  # (key, mode) -> dict(shape|error, seconds)
+        self.copy = 0  # --perturb: which translated copy of every mesh is being matched
+        self.prepared_by_copy = {0: {}}
+        self.prepared = self.prepared_by_copy[0]  # (key, mode) -> dict(shape|error, seconds)
         self.composites = {}  # key -> (V, F, info, path)
         self.coverage = {}  # (key, mode, lmfile) -> (near, never)
         self.sanity = {}  # (key, mode) -> [issues]
         self.chirality = {}  # (key, landmark file) -> (landmark handedness sign, orientation sign)
+
+    def set_copy(self, k):
+        """Switch to translated copy k (0 = the file as is); frees the shapes of the other copies."""
+        for c, prep in self.prepared_by_copy.items():
+            if c != k:
+                for p in prep.values():
+                    p.pop("shape", None)
+        self.copy = k
+        self.prepared = self.prepared_by_copy.setdefault(k, {})
+
+    def offset(self, V):
+        """Translation of copy k: k·1.37 % of the bounding-box diagonal along a fixed skew direction.
+        Geodesics and ground truth are unchanged; skeleton extraction sees other rounding (and other
+        level-set voxels), so the spread over copies measures the engine's sensitivity to it."""
+        if self.copy == 0:
+            return V
+        d = np.array([1.0, 0.618, 0.382])
+        diag = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
+        return V + (self.copy * 0.0137 * diag / np.linalg.norm(d)) * d
 
     # -- meshes
     def mesh(self, key):
@@ -273,9 +294,10 @@ class Runner:
                 else:
                     M = self.mesh(key)
                     V, F = M.V, M.F.astype(np.int32)
+                V = self.offset(V)
                 skel = self._cached_skeleton(key, V, F)
                 t = time.perf_counter()
-                P = symcorr.prepare((V, F), mode=mode, name=key, skeleton=skel)
+                P = symcorr.prepare((V, F), mode=mode, name=key, skeleton=skel, options=self.args.prepare_options)
                 dt = time.perf_counter() - t
                 self.prepared[k] = {"shape": P, "seconds": dt, "n_features": P.n_features,
                                     "messages": list(P.messages), "vertices": len(V), "faces": len(F)}
@@ -307,7 +329,7 @@ class Runner:
     # -- one pair in one mode
     def run(self, job, mode):
         t0 = time.perf_counter()
-        row = {"category": job.category, "source": job.source, "target": job.target, "mode": mode,
+        row = {"category": job.category, "source": job.source, "target": job.target, "mode": mode, "copy": self.copy,
                "extra": job.extra, "composite": job.composite, "gt": job.gt_spec}
         try:
             S = self.mesh(job.base)
@@ -323,7 +345,7 @@ class Runner:
                 raise RuntimeError("prepare failed: " + "; ".join(p["error"] for p in (ps, pt) if "error" in p))
             tm = time.perf_counter()
             res = symcorr.match(ps["shape"], pt["shape"], mode=mode, orientation=not self.args.no_orientation,
-                                disable=self.args.disable)
+                                disable=self.args.disable, tolerances=self.args.tolerances)
             row["match_ms"] = 1000.0 * (time.perf_counter() - tm)
             row["match_timings_ms"] = res.get("timings_ms", {})
             st = res.get("stats", {})
@@ -463,6 +485,43 @@ def summarize(rows, modes):
                 entry["diff"][k] = None if a is None or b is None else a - b
         summary.append(entry)
     return summary
+
+
+def robustness(all_rows, modes, copies):
+    """Per category and mode: the category means of every copy, and their mean and sample sd."""
+    per_copy = [summarize([r for r in all_rows if r["copy"] == k], modes) for k in range(copies)]
+    out = []
+    for e0 in per_copy[0]:
+        c = e0["category"]
+        entry = {"category": c, "pairs": e0["pairs"]}
+        for m in modes:
+            entry[m] = {}
+            for key in ("precision_strict", "precision_flip", "recall_strict"):
+                vals = [next(e for e in pc if e["category"] == c)[m][key] for pc in per_copy]
+                vals = [v for v in vals if v is not None]
+                mu = sum(vals) / len(vals) if vals else None
+                sd = float(np.std(vals, ddof=1)) if len(vals) > 1 else None
+                entry[m][key] = {"values": vals, "mean": mu, "sd": sd}
+        out.append(entry)
+    return out
+
+
+def robustness_table(robust, modes, copies):
+    head = "| category | pairs |" + "".join(" %s P strict | %s P flip | %s recall |" % (m, m, m) for m in modes)
+    out = ["## Robustness: mean ± sd over %d translated copies (scripts/evaluate.py --perturb %d)" % (copies, copies),
+           "", head, "|---|---:|" + "---:|---:|---:|" * len(modes)]
+    pm = lambda d: "-" if d["mean"] is None else "%.2f ± %.2f" % (d["mean"], d["sd"] or 0.0)  # noqa: E731
+    for e in robust:
+        line = "| %s | %d |" % (e["category"], e["pairs"])
+        for m in modes:
+            line += " %s | %s | %s |" % (pm(e[m]["precision_strict"]), pm(e[m]["precision_flip"]),
+                                         pm(e[m]["recall_strict"]))
+        out.append(line)
+    allv = {m: [e[m]["precision_strict"]["mean"] for e in robust if e[m]["precision_strict"]["mean"] is not None]
+            for m in modes}
+    out += ["", "Mean over categories (P strict): " + ", ".join(
+        "%s %.3f" % (m, sum(v) / len(v)) for m, v in allv.items() if v)]
+    return out
 
 
 def target_of(cat):
@@ -610,7 +669,10 @@ def render(rows, runner, modes, args, runtime, selfcheck=None):
               "(correct ⇔ geodesic error ≤ %.2f·sqrt(A_target); landmark of a feature ⇔ within %.2f·sqrt(A_source)). "
               "`+` = pair added by the harness (not in pairs.tsv). R = recall (per landmark)." % (
                   args.data, ", ".join(modes), "off" if args.no_orientation else "on",
-                  (", disabled: " + ",".join(args.disable)) if args.disable else "",
+                  ((", disabled: " + ",".join(args.disable)) if args.disable else "") +
+                  ((", tolerances: " + ",".join("%s=%g" % kv for kv in args.tolerances.items())) if args.tolerances else "") +
+                  ((", prepare options: " + ",".join("%s=%g" % kv for kv in args.prepare_options.items()))
+                   if args.prepare_options else ""),
                   datetime.datetime.now().strftime("%Y-%m-%d %H:%M"), runtime, args.tau, args.rho))
     md += ["", "## Per pair", ""] + per_pair_table(rows)
     ct = composite_table(rows)
@@ -758,14 +820,29 @@ def main(argv=None):
     ap.add_argument("--rho", type=float, default=E.RHO, help="landmark radius, × sqrt(area) (default 0.1)")
     ap.add_argument("--tau", type=float, default=E.TAU, help="correctness radius, × sqrt(area) (default 0.25)")
     ap.add_argument("--disable", default="", help="comma-separated pruning tests to switch off")
+    ap.add_argument("--tolerances", default="", metavar="NAME=X,...",
+                    help="pruning tolerances passed to symcorr.match (centricity, trunk_distance, path_length, "
+                         "path_radius, rotation_distortion, ...)")
+    ap.add_argument("--prepare-options", default="", metavar="NAME=X,...",
+                    help="preparation options passed to symcorr.prepare (orientation_centre_width, ...)")
     ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
     ap.add_argument("--skeleton-cache", metavar="DIR",
                     help="read/store the extracted skeletons in DIR (outside the repo) to speed up repeated runs; "
                          "the measured preparation times then exclude the skeleton")
     ap.add_argument("--keep-composites", metavar="DIR", help="keep the composite meshes in DIR (outside the repo)")
+    ap.add_argument("--perturb", type=int, default=1, metavar="K",
+                    help="match K copies of every pair, copy k translated by k·1.37%% of the bounding-box diagonal "
+                         "(skeletons differ at rounding/voxel level); tables are of copy 0, plus mean ± sd over the "
+                         "copies per category (default 1: no perturbation)")
     args = ap.parse_args(argv)
     args.data = os.path.abspath(args.data)
     args.disable = [d for d in args.disable.split(",") if d]
+    try:
+        args.tolerances = {k: float(v) for k, v in (t.split("=", 1) for t in args.tolerances.split(",") if t)}
+        args.prepare_options = {k: float(v) for k, v in
+                                (t.split("=", 1) for t in args.prepare_options.split(",") if t)}
+    except ValueError:
+        ap.error("--tolerances / --prepare-options want NAME=NUMBER,...")
     modes = [m for m in args.modes.split(",") if m]
     if not os.path.exists(os.path.join(args.data, "pairs.tsv")):
         ap.error("no pairs.tsv in %s" % args.data)
@@ -799,21 +876,30 @@ def main(argv=None):
         jobs = build_jobs(args.data, [c for c in args.categories.split(",") if c], args.quick)
         log("evaluate: %d pairs × %d modes, data %s, symcorr module %s" % (
             len(jobs), len(modes), args.data, os.path.dirname(symcorr.__file__)))
-        rows = []
-        for i, job in enumerate(jobs):
-            for mode in modes:
-                log("[%d/%d] %s %s -> %s [%s]" % (i + 1, len(jobs), job.category, job.source, job.target, mode))
-                r = runner.run(job, mode)
-                rows.append(r)
-                if r.get("error"):
-                    log("    ERROR %s (%.1f s)" % (r["error"], r["pair_s"]))
-                else:
-                    log("    %d matches, %d evaluable, P strict %s, P flip %s, R %s%s, match %.1f ms, pair %.1f s" % (
-                        r["matches"], r["evaluable"], fmt(r["precision_strict"]), fmt(r["precision_flip"]),
-                        fmt(r["recall_strict"]), (", on props %d" % r["prop_matches"]) if r.get("composite") else "",
-                        r["match_ms"], r["pair_s"]))
+        all_rows = []
+        for copy in range(max(1, args.perturb)):
+            runner.set_copy(copy)
+            for i, job in enumerate(jobs):
+                for mode in modes:
+                    log("[%s%d/%d] %s %s -> %s [%s]" % ("copy %d, " % copy if args.perturb > 1 else "", i + 1,
+                                                       len(jobs), job.category, job.source, job.target, mode))
+                    r = runner.run(job, mode)
+                    all_rows.append(r)
+                    if r.get("error"):
+                        log("    ERROR %s (%.1f s)" % (r["error"], r["pair_s"]))
+                    else:
+                        log("    %d matches, %d evaluable, P strict %s, P flip %s, R %s%s, match %.1f ms, pair %.1f s" % (
+                            r["matches"], r["evaluable"], fmt(r["precision_strict"]), fmt(r["precision_flip"]),
+                            fmt(r["recall_strict"]), (", on props %d" % r["prop_matches"]) if r.get("composite") else "",
+                            r["match_ms"], r["pair_s"]))
+        runner.set_copy(0)
+        rows = [r for r in all_rows if r["copy"] == 0]
         runtime = time.perf_counter() - t_start
         text, summary = render(rows, runner, modes, args, runtime)
+        robust = None
+        if args.perturb > 1:
+            robust = robustness(all_rows, modes, args.perturb)
+            text += "\n" + "\n".join(robustness_table(robust, modes, args.perturb)) + "\n"
         print(text)
         if args.out_md:
             with open(args.out_md, "w") as fh:
@@ -822,6 +908,8 @@ def main(argv=None):
             doc = {"format": "symcorr.evaluate/1", "data": args.data, "modes": modes,
                    "orientation": not args.no_orientation, "disable": args.disable,
                    "rho": args.rho, "tau": args.tau, "runtime_s": runtime, "pairs": rows, "summary": summary,
+                   "perturb": args.perturb, "robustness": robust,
+                   "perturbed_pairs": [r for r in all_rows if r["copy"] != 0],
                    "prepare": [dict({k: v for k, v in p.items() if k != "shape"}, mesh=k[0], mode=k[1])
                                for k, p in runner.prepared.items()],
                    "composites": {k: v[2] for k, v in runner.composites.items()},

@@ -1,4 +1,8 @@
 // Per-shape preparation and matching.
+#include <algorithm>
+#include <cmath>
+#include <tuple>
+
 #include "bindings.h"
 #include "symcorr/io/match_json.h"
 #include "symcorr/pipeline/match.h"
@@ -29,6 +33,46 @@ MatchOptions options_from(const std::string& mode, bool partial, bool orientatio
     if (!found) throw InvalidInputError("unknown pruning test '" + name + "'");
   }
   return o;
+}
+
+// Named numeric options of a match (`tolerances=` of symcorr.match), for experiments and tuning.
+void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
+  for (const auto& [k, v] : tolerances) {
+    const std::string key = py::str(k);
+    const double x = v.cast<double>();
+    if (!std::isfinite(x) || x < 0) throw InvalidInputError("tolerance '" + key + "' must be finite and >= 0");
+    if (key == "centricity") o.search.centricity_tolerance = x;
+    else if (key == "trunk_distance") o.search.trunk_tolerance = x;
+    else if (key == "path_length") o.search.path_length_tolerance = x;
+    else if (key == "path_radius") o.search.path_radius_tolerance = x;
+    else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
+    else if (key == "orientation_confidence") o.search.orientation_confidence = x;
+    else if (key == "spatial_references") o.search.spatial_references = static_cast<int>(x);
+    else if (key == "spatial_condition") o.search.spatial_min_condition = x;
+    else if (key == "part_share") o.search.part_share_tolerance = x;
+    else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
+    else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));
+    else if (key == "min_length_ratio") o.voting.min_length_ratio = x;
+    else if (key == "min_vote_share") o.sa.min_vote_share = x;
+    else if (key == "sa_iterations") o.sa.max_iterations = static_cast<int>(x);
+    else throw InvalidInputError("unknown tolerance '" + key + "'");
+  }
+}
+
+// Named numeric options of the per-shape preparation (`options=` of symcorr.prepare).
+void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
+  for (const auto& [k, v] : options) {
+    const std::string key = py::str(k);
+    const double x = v.cast<double>();
+    if (!std::isfinite(x) || x < 0) throw InvalidInputError("prepare option '" + key + "' must be finite and >= 0");
+    if (key == "orientation_centre_width") o.orientation_centre_width = x;
+    else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
+    else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
+    else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
+    else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;
+    else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
+    else throw InvalidInputError("unknown prepare option '" + key + "'");
+  }
 }
 
 }  // namespace
@@ -77,9 +121,11 @@ void bind_match(py::module_& m) {
   m.def(
       "_prepare",
       [](const py::object& V, const py::object& F, const std::string& mode, const Skeleton* skeleton,
-         bool symmetry, bool diagnosis, const std::string& name, const py::object& progress) {
+         bool symmetry, bool diagnosis, const std::string& name, const py::object& progress,
+         const py::dict& options) {
         const TriangleMesh mesh = mesh_from_arrays(V, F);
         MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
+        apply_prepare_options(o.prepare, options);
         if (!progress.is_none()) {
           py::object cb = progress;
           o.prepare.progress = [cb](const std::string& stage, double f) {
@@ -92,7 +138,7 @@ void bind_match(py::module_& m) {
       },
       py::arg("vertices"), py::arg("faces"), py::arg("mode") = "thesis", py::arg("skeleton") = nullptr,
       py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",
-      py::arg("progress") = py::none());
+      py::arg("progress") = py::none(), py::arg("options") = py::dict());
 
   m.def(
       "icd",
@@ -105,21 +151,30 @@ void bind_match(py::module_& m) {
       py::arg("source"), py::arg("target"), py::arg("pairs"),
       "Normalized intersection-configuration distance of a correspondence given as (source, target) feature pairs.");
   m.def(
+      "_explain",
+      [](const PreparedShape& P, const PreparedShape& Q, const std::vector<std::pair<int, int>>& pairs,
+         const std::string& mode, bool orientation, const std::vector<std::string>& disable,
+         const py::dict& tolerances) {
+        MatchOptions o = options_from(mode, true, orientation, true, true, 1, disable);
+        apply_tolerances(o, tolerances);
+        o.search.mode = o.mode;
+        std::vector<std::tuple<int, int, int, std::string>> out;
+        for (const auto& v : explain_correspondence(P, Q, pairs, o.search))
+          out.emplace_back(v.source, v.target, v.level,
+                           v.failed_test < 0 ? std::string() : prune_test_name(static_cast<PruneTest>(v.failed_test)));
+        return out;
+      },
+      py::arg("source"), py::arg("target"), py::arg("pairs"), py::arg("mode") = "thesis",
+      py::arg("orientation") = true, py::arg("disable") = std::vector<std::string>{},
+      py::arg("tolerances") = py::dict(),
+      "Walk the search along a given correspondence: (source, target, level, first failing test or '') per pair, "
+      "in search order (see explain_correspondence in correspondence_search.h).");
+  m.def(
       "_match_prepared",
       [](const PreparedShape& P, const PreparedShape& Q, const std::string& mode, bool partial, bool orientation,
          long long max_tree_nodes, const std::vector<std::string>& disable, const py::dict& tolerances) {
         MatchOptions o = options_from(mode, partial, orientation, true, true, max_tree_nodes, disable);
-        for (const auto& [k, v] : tolerances) {
-          const std::string key = py::str(k);
-          const double x = v.cast<double>();
-          if (key == "centricity") o.search.centricity_tolerance = x;
-          else if (key == "trunk_distance") o.search.trunk_tolerance = x;
-          else if (key == "path_length") o.search.path_length_tolerance = x;
-          else if (key == "path_radius") o.search.path_radius_tolerance = x;
-          else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
-          else if (key == "orientation_confidence") o.search.orientation_confidence = x;
-          else throw InvalidInputError("unknown tolerance '" + key + "'");
-        }
+        apply_tolerances(o, tolerances);
         std::string text;
         {
           py::gil_scoped_release release;

@@ -43,18 +43,21 @@ def skeleton_of_file(path, **options):
     return vertices, faces, skeleton, info
 
 
-def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, name="", progress=None):
+def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, name="", progress=None, options=None):
     """Per-shape preprocessing (skeleton, symmetry, structure, MDS, IC table), reusable across matches.
 
     ``mesh`` is a ``(vertices, faces)`` pair of arrays or a file path. Prepare with the
     same ``mode`` you match with: electors mode skips symmetry and diagnosis.
     ``progress(stage, fraction)`` is called as the stages advance (skeleton stages, then "prepare").
+    ``options`` overrides numeric preparation options by name: orientation_centre_width,
+    min_scoping_core_share, unity_length_tolerance, trunk_by_paired, orientation_paired_junctions,
+    ic_sigma_ratio (see PrepareOptions in prepared_shape.h).
     """
     if isinstance(mesh, str):
         name = name or mesh
         mesh = read_mesh(mesh)
     vertices, faces = mesh
-    return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name, progress)
+    return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name, progress, dict(options or {}))
 
 
 def match(source, target, mode="thesis", partial=True, orientation=True, max_tree_nodes=300000, disable=(),
@@ -63,8 +66,9 @@ def match(source, target, mode="thesis", partial=True, orientation=True, max_tre
 
     Returns the result as a dict with the fields of the ``symcorr.match/1`` JSON format;
     ``matches`` also comes as numpy arrays under ``match_pairs`` (#M×2 feature ids) and
-    ``match_scores``. ``tolerances`` overrides pruning thresholds by name: centricity,
-    trunk_distance, path_length, path_radius, rotation_distortion, orientation_confidence.
+    ``match_scores``. ``tolerances`` overrides numeric options by name: centricity,
+    trunk_distance, path_length, path_radius, rotation_distortion, orientation_confidence,
+    part_share, null_slack, max_candidates, min_length_ratio, min_vote_share, sa_iterations.
     """
     if not isinstance(source, PreparedShape):
         source = prepare(source, mode=mode)
@@ -77,3 +81,13 @@ def match(source, target, mode="thesis", partial=True, orientation=True, max_tre
     result["match_pairs"] = _np.array([[x["source"], x["target"]] for x in m], dtype=int).reshape(-1, 2)
     result["match_scores"] = _np.array([x["score"] for x in m], dtype=float)
     return result
+
+
+def explain(source, target, pairs, mode="thesis", orientation=True, disable=(), tolerances=None):
+    """Walk the search tree along a given correspondence (two PreparedShapes, (source, target)
+    feature pairs): a list of dicts {source, target, level, failed} in search order, ``failed``
+    naming the first pruning test that rejects the pair given the pairs before it ("" = passes).
+    Says why a known correspondence is not found (the CLI's ``--check-pairs``)."""
+    out = _native._explain(source, target, [(int(a), int(b)) for a, b in pairs], mode, orientation, list(disable),
+                           dict(tolerances or {}))
+    return [{"source": a, "target": b, "level": lv, "failed": f} for a, b, lv, f in out]

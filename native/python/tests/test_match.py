@@ -49,3 +49,33 @@ def test_cli_match_writes_documented_json(cli, demo, tmp_path):
     assert bad.returncode == 1
     missing = subprocess.run([cli, "match", "nope.off", "nope2.off"], capture_output=True, text=True)
     assert missing.returncode == 2
+
+
+def test_explain_walks_a_given_correspondence(symcorr, demo):
+    A = symcorr.prepare(str(demo / "humanoid.obj"))
+    identity = [(f, f) for f in range(A.n_features)]
+    verdicts = symcorr.explain(A, A, identity)
+    assert sorted(v["source"] for v in verdicts) == list(range(A.n_features))
+    assert all(v["failed"] == "" for v in verdicts)  # the identity passes every test
+    assert sorted(v["level"] for v in verdicts) == list(range(A.n_features))
+    # A cyclic shift of the features is rejected somewhere; with every test disabled nothing fails.
+    n = A.n_features
+    swapped = [(f, (f + 1) % n) for f in range(n)]
+    assert any(v["failed"] for v in symcorr.explain(A, A, swapped))
+    tests = ["kind", "centricity", "trunk_distance", "path_length", "path_radius", "topology", "symmetry",
+             "spatial", "orientation", "bound"]
+    assert not any(v["failed"] for v in symcorr.explain(A, A, swapped, disable=tests))
+    with pytest.raises(symcorr.Error):
+        symcorr.explain(A, A, identity, tolerances={"no_such_option": 1.0})
+
+
+def test_prepare_options_are_applied_and_checked(symcorr, demo):
+    V, F = symcorr.read_mesh(str(demo / "humanoid.obj"))
+    A = symcorr.prepare((V, F))
+    B = symcorr.prepare((V, F), options={"orientation_centre_width": 0.02, "min_scoping_core_share": 0.0})
+    assert B.n_features == A.n_features
+    assert symcorr.match(B, B)["match_pairs"].shape[0] == B.n_features
+    with pytest.raises(symcorr.Error):
+        symcorr.prepare((V, F), options={"orientation_centre_width": -1.0})
+    with pytest.raises(symcorr.Error):
+        symcorr.prepare((V, F), options={"no_such_option": 1.0})

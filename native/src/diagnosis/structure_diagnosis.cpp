@@ -30,15 +30,24 @@ void mark_weak(const Skeleton& s, StructureInfo& st, int e) {
   st.weak_connecters.push_back({s.edges[e][0], s.edges[e][1]});
 }
 
-// Multi-source Dijkstra from all core-path nodes, labelled by core path; ignores weak edges.
-void scope(const Skeleton& s, StructureInfo& st, const Adj& adj) {
+// Arc length of a node path.
+double path_length(const Skeleton& s, const std::vector<int>& path) {
+  double len = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) len += (s.positions.row(path[i]) - s.positions.row(path[i - 1])).norm();
+  return len;
+}
+
+// Multi-source Dijkstra from the nodes of the dominating core paths (`dominates`), labelled by
+// core path; ignores weak edges.
+void scope(const Skeleton& s, StructureInfo& st, const Adj& adj, const std::vector<bool>& dominates) {
   const int n = s.n_nodes();
   std::vector<double> dist(n, kInf);
   st.core_of.assign(n, -1);
   using Item = std::pair<double, int>;
   std::priority_queue<Item, std::vector<Item>, std::greater<Item>> pq;
   for (size_t c = 0; c < st.core_paths.size(); ++c)
-    for (int v : st.core_paths[c])
+    if (dominates[c])
+      for (int v : st.core_paths[c])
       if (dist[v] > 0) {
         dist[v] = 0;
         st.core_of[v] = static_cast<int>(c);
@@ -106,9 +115,18 @@ StructureInfo diagnose_structure(const Skeleton& s, const SymmetryInfo& sym, std
       critical.insert(s.edges[e][1]);
     }
 
-  // Components scoping.
-  scope(s, st, adj);
-  if (o.components_scoping && st.core_paths.size() > 1) {
+  // Components scoping by the major core paths.
+  std::vector<double> core_len;
+  for (const auto& p : st.core_paths) core_len.push_back(path_length(s, p));
+  const double longest = core_len.empty() ? 0.0 : *std::max_element(core_len.begin(), core_len.end());
+  std::vector<bool> dominates(st.core_paths.size(), true);
+  int n_dominating = 0;
+  for (size_t c = 0; c < core_len.size(); ++c) {
+    dominates[c] = longest <= 0.0 || core_len[c] >= o.min_scoping_core_share * longest;
+    n_dominating += dominates[c];
+  }
+  scope(s, st, adj, dominates);
+  if (o.components_scoping && n_dominating > 1) {
     for (int e = 0; e < s.n_edges(); ++e) {
       const int a = s.edges[e][0], b = s.edges[e][1];
       if (st.weak_edge[e] || st.core_of[a] < 0 || st.core_of[b] < 0 || st.core_of[a] == st.core_of[b]) continue;
@@ -184,6 +202,14 @@ StructureInfo diagnose_structure(const Skeleton& s, const SymmetryInfo& sym, std
         // only links that lead on to another junction (glued onto another part) are cut.
         const int far = L->from == big ? L->to : L->from;
         if (deg[far] < 3) continue;
+        // A glued-on part closes a loop: without the link, its far junction still reaches the
+        // core through the part it is glued to. A link into a dead-end subtree (a hand whose
+        // fingers branch differently from the other hand's) is a shape difference.
+        if (core_node >= 0) {
+          std::vector<bool> blocked = st.weak_edge;
+          for (int e : L->edges) blocked[e] = true;
+          if (!std::isfinite(skeleton_distances(s, far, blocked)[core_node])) continue;
+        }
         mark_weak(s, st, L->from == big ? L->edges.front() : L->edges.back());
         glued = true;
       }

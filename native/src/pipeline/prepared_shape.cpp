@@ -298,7 +298,8 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     const Eigen::MatrixX3d normals = heat.face_normals();
     const Eigen::VectorXd areas = face_areas(mesh);
     // Handedness of triples of END features, evaluated at the triple's geodesic centre
-    // x* = argmin_x d_a(x) + d_b(x) + d_c(x): an intrinsic point where the three distance
+    // x* = argmin_x d_a(x) + d_b(x) + d_c(x) (averaged over a fuzzy centre around it,
+    // `orientation_centre_width`): an intrinsic point where the three distance
     // gradients spread out. h = n·(g_a×g_b + g_b×g_c + g_c×g_a), with g the unit gradients
     // at x*. Junction surface vertices are not corresponding points (front or back of the
     // torso), so triples with a junction are left at 0 (not used by the test) -- except, with
@@ -327,25 +328,47 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
       if (!s.allFinite() || s.norm() <= 0) return Eigen::Vector3d(Eigen::Vector3d::Zero());
       return Eigen::Vector3d(s.normalized());
     };
+    const double centre_width = opt.orientation_centre_width * std::sqrt(std::max(0.0, areas.sum()));
+    Eigen::VectorXd vertex_area = Eigen::VectorXd::Zero(mesh.n_vertices());
+    for (int fi = 0; fi < mesh.n_faces(); ++fi)
+      for (int k = 0; k < 3; ++k) vertex_area[mesh.F(fi, k)] += areas[fi] / 3.0;
     S.handedness.assign(static_cast<size_t>(F) * F * F, 0.0);
     auto put = [&](int x, int y, int z, double h) { S.handedness[(static_cast<size_t>(x) * F + y) * F + z] = h; };
     for (size_t i = 0; i < ends.size(); ++i)
       for (size_t j = i + 1; j < ends.size(); ++j)
         for (size_t k = j + 1; k < ends.size(); ++k) {
           const int fa = ends[i], fb = ends[j], fc = ends[k];
-          Eigen::Index x = 0;
+          Eigen::Index x0 = 0;
           const Eigen::VectorXd sum = D.col(fa) + D.col(fb) + D.col(fc);
           if (!sum.allFinite()) continue;  // a point in another component
-          sum.minCoeff(&x);
-          Eigen::Vector3d n = Eigen::Vector3d::Zero();
-          for (int fi : faces_at[x]) n += areas[fi] * normals.row(fi).transpose();
-          if (n.norm() <= 0) continue;
-          n.normalize();
-          if (S.orientation_flipped) n = -n;
-          const Eigen::Vector3d ga = unit_at(grads[fa], static_cast<int>(x)), gb = unit_at(grads[fb], static_cast<int>(x)),
-                                gc = unit_at(grads[fc], static_cast<int>(x));
-          double h = n.dot(ga.cross(gb) + gb.cross(gc) + gc.cross(ga));
-          if (!std::isfinite(h)) h = 0.0;
+          const double smin = sum.minCoeff(&x0);
+          // h at one vertex; the estimate is its average over the fuzzy centre, the vertices whose
+          // excess sum − min is below 4 widths, weighted by area·exp(−excess / width): a single
+          // vertex at a saddle (a crotch between the legs) has unstable gradients.
+          auto h_at = [&](int x) {
+            Eigen::Vector3d n = Eigen::Vector3d::Zero();
+            for (int fi : faces_at[x]) n += areas[fi] * normals.row(fi).transpose();
+            if (n.norm() <= 0) return 0.0;
+            n.normalize();
+            if (S.orientation_flipped) n = -n;
+            const Eigen::Vector3d ga = unit_at(grads[fa], x), gb = unit_at(grads[fb], x), gc = unit_at(grads[fc], x);
+            const double v = n.dot(ga.cross(gb) + gb.cross(gc) + gc.cross(ga));
+            return std::isfinite(v) ? v : 0.0;
+          };
+          double h = 0.0;
+          if (centre_width > 0) {
+            double wsum = 0.0;
+            for (int x = 0; x < mesh.n_vertices(); ++x) {
+              const double excess = sum[x] - smin;
+              if (!(excess < 4.0 * centre_width) || vertex_area[x] <= 0) continue;
+              const double w = vertex_area[x] * std::exp(-excess / centre_width);
+              h += w * h_at(x);
+              wsum += w;
+            }
+            h = wsum > 0 ? h / wsum : 0.0;
+          } else {
+            h = h_at(static_cast<int>(x0));
+          }
           // Even permutations keep the sign, odd ones flip it.
           put(fa, fb, fc, h);
           put(fb, fc, fa, h);

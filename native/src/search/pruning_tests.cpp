@@ -94,15 +94,21 @@ RowMatrixX3d normalized_embedding(const PreparedShape& S) {
 
 namespace {
 
-// Rotation distortion ||A − R||_F of the linear map A taking the columns of X to those of Y.
-double rotation_distortion(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, bool& ok) {
-  const Eigen::FullPivLU<Eigen::Matrix3d> lu(X);
+// Rotation distortion ||A − R||_F of the linear map A that takes the columns of X to those of Y
+// (least squares when there are more than 3 columns). `ok` is false when X cannot define a map:
+// sqrt(det(X Xᵀ)) (= |det X| for 3 columns) below 1e-3 × the longest column cubed, or, when
+// `min_condition` > 0, the smallest singular value of X below `min_condition` × the largest.
+double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, double min_condition, bool& ok) {
+  ok = false;
+  const Eigen::Matrix3d XXt = X * X.transpose();
   const double scale = X.colwise().norm().maxCoeff();
-  if (!lu.isInvertible() || std::abs(X.determinant()) < 1e-3 * scale * scale * scale) {
-    ok = false;
-    return 0.0;
+  if (!(scale > 0) || std::sqrt(std::max(0.0, XXt.determinant())) < 1e-3 * scale * scale * scale) return 0.0;
+  if (min_condition > 0) {
+    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3Xd>(X).singularValues();
+    if (sv(2) < min_condition * sv(0)) return 0.0;
   }
-  const Eigen::Matrix3d A = Y * lu.inverse();
+  // A = Y Xᵀ (X Xᵀ)⁻¹; with 3 columns this is Y X⁻¹.
+  const Eigen::Matrix3d A = (Y * X.transpose()) * XXt.inverse();
   const Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
   // Polar decomposition A = R S: R = U Vᵀ is the closest orthogonal matrix. The thesis
   // multiplies R by −1 when det R = −1 to ignore global flips; in 3-D −R is not the
@@ -118,29 +124,34 @@ double rotation_distortion(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, b
 bool test_spatial(const SearchContext& c, int p, int q) {
   const int np = c.P.features[p].node, nq = c.Q.features[q].node;
   const int part_p = c.P.embedding.part[np], part_q = c.Q.embedding.part[nq];
-  std::vector<std::pair<int, int>> refs;  // feature pairs giving the three vectors
+  std::vector<std::pair<int, int>> refs;  // feature pairs giving the reference vectors
   if (c.opt.mode == MatchMode::Thesis) {
     const int ps = c.P.partner[p], qs = c.Q.partner[q];
     if (ps >= 0 && qs >= 0) refs.push_back({ps, qs});
     const int pc = c.P.core_feature[p], qc = c.Q.core_feature[q];
     if (pc >= 0 && qc >= 0 && pc != p && qc != q) refs.push_back({pc, qc});
   }
-  for (auto it = c.matched.rbegin(); it != c.matched.rend() && refs.size() < 3; ++it) refs.push_back(*it);
-  // Keep references in the same MDS part on both sides.
-  Eigen::Matrix3d X, Y;
+  for (auto it = c.matched.rbegin(); it != c.matched.rend(); ++it) refs.push_back(*it);
+  // References in the same MDS part on both sides, each pair once, at most spatial_references.
+  const int limit = c.opt.spatial_references > 0 ? std::max(3, c.opt.spatial_references) : 1 << 30;
+  Eigen::Matrix3Xd X(3, std::min<int>(limit, static_cast<int>(refs.size()))), Y(3, X.cols());
   int cols = 0;
-  for (const auto& [a, b] : refs) {
-    if (cols == 3) break;
+  for (size_t i = 0; i < refs.size() && cols < X.cols(); ++i) {
+    const auto [a, b] = refs[i];
     const int na = c.P.features[a].node, nb = c.Q.features[b].node;
     if (c.P.embedding.part[na] != part_p || c.Q.embedding.part[nb] != part_q || a == p || b == q) continue;
+    bool seen = false;
+    for (size_t j = 0; j < i && !seen; ++j) seen = refs[j] == refs[i];
+    if (seen) continue;
     X.col(cols) = (c.emb_p.row(na) - c.emb_p.row(np)).transpose();
     Y.col(cols) = (c.emb_q.row(nb) - c.emb_q.row(nq)).transpose();
     ++cols;
   }
   if (cols < 3) return true;  // not enough structure yet
+  const Eigen::Matrix3Xd Xs = X.leftCols(cols), Ys = Y.leftCols(cols);
   bool ok1 = false, ok2 = false;
-  const double rd_pq = rotation_distortion(X, Y, ok1);
-  const double rd_qp = rotation_distortion(Y, X, ok2);
+  const double rd_pq = rotation_distortion(Xs, Ys, c.opt.spatial_min_condition, ok1);
+  const double rd_qp = rotation_distortion(Ys, Xs, c.opt.spatial_min_condition, ok2);
   if (!ok1 || !ok2) return true;
   return std::max(rd_pq, rd_qp) <= c.opt.rotation_distortion_tolerance;
 }

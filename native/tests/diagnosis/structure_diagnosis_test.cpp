@@ -1,7 +1,10 @@
 #include "symcorr/diagnosis/structure_diagnosis.h"
 
+#include <algorithm>
+
 #include <gtest/gtest.h>
 
+#include "symcorr/features/skeleton_links.h"
 #include "symcorr/shapes/procedural.h"
 #include "symcorr/skeleton/extract_skeleton.h"
 
@@ -70,4 +73,84 @@ TEST(StructureDiagnosisTest, core_loop_is_broken_by_genus_reduction) {
     if (!st.weak_edge[e]) cut.edges.push_back(s.edges[e]);
   normalize_skeleton(cut);
   EXPECT_LT(skeleton_cycle_count(cut), skeleton_cycle_count(s));
+}
+
+namespace {
+
+// Hand-made skeleton: a vertical core c0–c1–head, two arms from c1 to hands a (left) and b
+// (right). Both hands have two finger ends; the left hand has a third link to a knuckle
+// junction with two more fingers (a dead-end subtree the right hand lacks).
+struct TwoHands {
+  Skeleton s;
+  int c0 = 0, c1 = 1, head = 2, a = 3, b = 4, knuckle = 9;
+  TwoHands() {
+    const double P[][3] = {{0, 0, 0},      {0, 0, 1},      {0, 0, 1.5},     {-1, 0, 1},       {1, 0, 1},
+                           {-1.3, 0, 1.1}, {-1.3, 0, 0.9}, {1.3, 0, 1.1},   {1.3, 0, 0.9},    {-1.0, 0, 0.4},
+                           {-1.1, 0, 0.3}, {-0.9, 0, 0.3}};
+    const int n = 12;
+    s.positions.resize(n, 3);
+    for (int i = 0; i < n; ++i) s.positions.row(i) << P[i][0], P[i][1], P[i][2];
+    s.radius = Eigen::VectorXd::Constant(n, 0.05);
+    s.edges = {{0, 1}, {1, 2}, {1, 3}, {1, 4}, {3, 5}, {3, 6}, {4, 7}, {4, 8}, {3, 9}, {9, 10}, {9, 11}};
+    normalize_skeleton(s);
+  }
+  SymmetryInfo symmetry() const {
+    std::vector<bool> f(s.n_nodes());
+    for (int i = 0; i < s.n_nodes(); ++i) f[i] = s.kind[i] != NodeKind::Regular;
+    SymmetryInfo sym;
+    sym.links = skeleton_links(s, f);
+    sym.axes = {{c0, c1, head}};
+    sym.pairs = {{a, b}};
+    sym.partner.assign(s.n_nodes(), -1);
+    sym.symmetry_core.assign(s.n_nodes(), -1);
+    sym.partner[a] = b;
+    sym.partner[b] = a;
+    sym.symmetry_core[a] = sym.symmetry_core[b] = c1;
+    sym.symmetry_found = true;
+    return sym;
+  }
+};
+
+}  // namespace
+
+TEST(StructureDiagnosisTest, point_axis_at_a_hand_does_not_cut_the_arm_off) {
+  TwoHands t;
+  SymmetryInfo sym = t.symmetry();
+  sym.pairs.clear();  // scoping only
+  sym.axes.push_back({t.knuckle});  // a single-node axis (fingers symmetric about the knuckle)
+  std::vector<bool> f(t.s.n_nodes(), true);
+  const StructureInfo major_only = diagnose_structure(t.s, sym, f);
+  EXPECT_TRUE(major_only.weak_connecters.empty());
+  EXPECT_EQ(major_only.n_parts, 1);
+  for (int v = 0; v < t.s.n_nodes(); ++v) EXPECT_EQ(major_only.core_of[v], 0) << "node " << v;
+  // The knuckle is still a core node (trunk distances are measured to it).
+  EXPECT_NE(std::find(major_only.core_nodes.begin(), major_only.core_nodes.end(), t.knuckle),
+            major_only.core_nodes.end());
+  DiagnosisOptions every_axis;
+  every_axis.min_scoping_core_share = 0.0;  // thesis wording: every core path dominates
+  const StructureInfo all = diagnose_structure(t.s, sym, f, every_axis);
+  EXPECT_GE(all.weak_connecters.size(), 1u);
+  EXPECT_GE(all.n_parts, 2);
+}
+
+TEST(StructureDiagnosisTest, unity_adjusting_keeps_a_dead_end_extra_subtree) {
+  TwoHands t;
+  const SymmetryInfo sym = t.symmetry();
+  std::vector<bool> f(t.s.n_nodes(), true);
+  const StructureInfo st = diagnose_structure(t.s, sym, f);
+  EXPECT_TRUE(st.weak_connecters.empty());
+  EXPECT_TRUE(st.gluing_points.empty());
+  EXPECT_EQ(st.n_parts, 1);
+  // Glue the knuckle subtree onto the core (a hand touching the hip): now the extra link closes
+  // a loop back to the core, so it is cut at the left hand.
+  TwoHands g;
+  g.s.edges.push_back({0, 11});
+  normalize_skeleton(g.s);
+  const SymmetryInfo gsym = g.symmetry();
+  std::vector<bool> gf(g.s.n_nodes(), true);
+  const StructureInfo gst = diagnose_structure(g.s, gsym, gf);
+  EXPECT_NE(std::find(gst.gluing_points.begin(), gst.gluing_points.end(), g.a), gst.gluing_points.end());
+  bool cut_at_hand = false;
+  for (const auto& w : gst.weak_connecters) cut_at_hand |= (w[0] == g.a || w[1] == g.a);
+  EXPECT_TRUE(cut_at_hand);
 }

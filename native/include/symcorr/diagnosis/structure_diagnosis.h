@@ -9,12 +9,18 @@
 /// - **Components scoping**: every node is dominated by its nearest core path
 ///   (multi-source Dijkstra along the skeleton). An edge between nodes
 ///   dominated by different core paths is a weak connecter; its end nodes are
-///   critical connected nodes and become feature nodes.
+///   critical connected nodes and become feature nodes. Only *major* core paths
+///   dominate (arc length ≥ `min_scoping_core_share` × the longest): a point
+///   axis at a hand (fingers symmetric about the palm) or a short axis of a
+///   head is a local symmetry of a part of the figure, not the centre of
+///   another object, and must not cut its arm off the body.
 /// - **Unity adjusting**: for every symmetric pair (a, b) of junctions/ends,
 ///   links at `a` with no counterpart at `b` (compared by length) that lead on
 ///   to another junction are glued-on parts: `a` is a gluing point and the
 ///   first edge of each such link a weak connecter. Dead-end extra branches (an
-///   ear on one side only) are shape differences and stay connected.
+///   ear on one side only) and links into dead-end subtrees (one hand's fingers
+///   branching differently from the other's) are shape differences and stay
+///   connected: a glued-on link closes a loop back to the core.
 /// - **Genus reduction**: every cycle through a core node ("core loop") gets a
 ///   gluing point — the loop's feature node farthest from the core relative to
 ///   its breadth (distance / radius) — and its thinner loop edge becomes a weak connecter.
@@ -35,6 +41,11 @@ struct DiagnosisOptions {
   bool unity_adjusting = true;      ///< weak connecters at topology differences of symmetric parts; default on
   bool genus_reduction = true;      ///< break loops through core nodes; default on
   double unity_length_tolerance = 0.35;  ///< links of symmetric junctions match when their lengths differ by less; default 0.35
+  /// Components scoping: core paths shorter than this × the longest core path (a single-node
+  /// axis has length 0) do not dominate a domain of their own; default 0.25. 0 = every core
+  /// path dominates (thesis wording). Measured: TOSCA michael0 has a point axis at one hand,
+  /// which cut the body into 4 sub-skeletons that michael1 (one axis) does not have.
+  double min_scoping_core_share = 0.25;
 };
 
 /// Result of `diagnose_structure`. Node arrays have #N entries, edge arrays #E.

@@ -43,6 +43,12 @@ struct PrepareOptions {
   /// Orientation test: a junction feature with a symmetric partner that is not a core node (a hand
   /// with fingers at the far end of an arm) takes part in handedness triples like an end; default on.
   bool orientation_paired_junctions = true;
+  /// Orientation test: handedness of a triple is averaged over its fuzzy geodesic centre, the
+  /// surface where d_a + d_b + d_c exceeds its minimum by less than 4 w, weighted by
+  /// area·exp(−excess / w), w = this × sqrt(area); 0 = at the single vertex of the minimum.
+  /// Default 0: measured over 4 translated copies (ε_RD 2.5), 0.02 lowers the mean strict
+  /// precision over the categories 0.709 → 0.694 (armadillo 0.50 → 0.40, no category better).
+  double orientation_centre_width = 0.0;
   ProgressCallback progress;           ///< optional progress callback
 };
 
