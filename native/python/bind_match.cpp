@@ -66,6 +66,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     const double x = v.cast<double>();
     if (!std::isfinite(x) || x < 0) throw InvalidInputError("prepare option '" + key + "' must be finite and >= 0");
     if (key == "orientation_centre_width") o.orientation_centre_width = x;
+    else if (key == "orientation_min_purity") o.orientation_min_purity = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
@@ -111,6 +112,25 @@ void bind_match(py::module_& m) {
       .def_property_readonly("symmetry_groups", [](const PreparedShape& s) { return s.symmetry.groups; })
       .def_property_readonly("sub_skeleton", [](const PreparedShape& s) { return s.structure.part; },
                              "#N sub-skeleton id per node after breaking weak connecters")
+      .def_property_readonly("orientation_nodes",
+                             [](const PreparedShape& s) {
+                               std::vector<int> v;
+                               for (int f = 0; f < static_cast<int>(s.orientation_node.size()); ++f)
+                                 if (s.orientation_node[f]) v.push_back(f);
+                               return v;
+                             },
+                             "features that take part in the orientation test's handedness triples")
+      .def(
+          "handedness",
+          [](const PreparedShape& s, int a, int b, int c) {
+            const int F = s.n_features();
+            if (a < 0 || b < 0 || c < 0 || a >= F || b >= F || c >= F)
+              throw InvalidInputError("feature index out of range");
+            if (s.handedness.size() != static_cast<size_t>(F) * F * F) return 0.0;
+            return s.hand(a, b, c);
+          },
+          py::arg("a"), py::arg("b"), py::arg("c"),
+          "handedness of the feature triple (a, b, c) used by the orientation test (0 when not an orientation triple)")
       .def_property_readonly("messages", [](const PreparedShape& s) { return s.messages; })
       .def_property_readonly("timings_ms", [](const PreparedShape& s) {
         py::dict d;

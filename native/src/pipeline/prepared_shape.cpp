@@ -357,15 +357,19 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
           };
           double h = 0.0;
           if (centre_width > 0) {
-            double wsum = 0.0;
+            double wsum = 0.0, pos = 0.0, neg = 0.0;
             for (int x = 0; x < mesh.n_vertices(); ++x) {
               const double excess = sum[x] - smin;
               if (!(excess < 4.0 * centre_width) || vertex_area[x] <= 0) continue;
               const double w = vertex_area[x] * std::exp(-excess / centre_width);
-              h += w * h_at(x);
+              const double hx = h_at(x);
+              (hx > 0 ? pos : neg) += w * std::abs(hx);
               wsum += w;
             }
-            h = wsum > 0 ? h / wsum : 0.0;
+            h = wsum > 0 ? (pos - neg) / wsum : 0.0;
+            // Both signs in the centre: the shortest paths may pass either side of a tube (front or
+            // back of a torso), where the handedness flips; such a triple says nothing.
+            if (std::abs(pos - neg) < opt.orientation_min_purity * (pos + neg)) h = 0.0;
           } else {
             h = h_at(static_cast<int>(x0));
           }

@@ -45,10 +45,20 @@ struct PrepareOptions {
   bool orientation_paired_junctions = true;
   /// Orientation test: handedness of a triple is averaged over its fuzzy geodesic centre, the
   /// surface where d_a + d_b + d_c exceeds its minimum by less than 4 w, weighted by
-  /// area·exp(−excess / w), w = this × sqrt(area); 0 = at the single vertex of the minimum.
-  /// Default 0: measured over 4 translated copies (ε_RD 2.5), 0.02 lowers the mean strict
-  /// precision over the categories 0.709 → 0.694 (armadillo 0.50 → 0.40, no category better).
+  /// area·exp(−excess / w), w = this × sqrt(area); 0 = at the single vertex of the minimum (the
+  /// session-2 rule). Default 0.03. Why: when the three shortest paths can pass either side of a
+  /// tube (the front or the back of a torso), the minimum is a ring and the sign at its argmin
+  /// vertex is arbitrary. On the ground-truth correspondences of the TOSCA harness pairs the
+  /// single-vertex rule agreed on 262 confident triples and disagreed on 72 (all human pairs
+  /// about half wrong); the fuzzy centre (0.03) with `orientation_min_purity` 0.6: 161 / 2. Not the
+  /// default yet: the harness moves little (mean thesis strict over the categories, 4 copies,
+  /// 0.765 → 0.767: human-cross 0.56 → 0.63, tosca-intra 0.74 → 0.69), the TOSCA humans and the
+  /// generated humanoid lose every triple (all wrap a tube), and on the generated quadruped against
+  /// its left/right mirror image it lets one leg swap through that the single-vertex rule rejects.
   double orientation_centre_width = 0.0;
+  /// With a fuzzy centre: a triple whose centre holds both signs, |Σ⁺ − Σ⁻| < this × (Σ⁺ + Σ⁻)
+  /// (area-weighted handedness of either sign), gets 0 (not used). Default 0.6.
+  double orientation_min_purity = 0.6;
   ProgressCallback progress;           ///< optional progress callback
 };
 
