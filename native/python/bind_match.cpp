@@ -49,6 +49,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "orientation_confidence") o.search.orientation_confidence = x;
     else if (key == "spatial_references") o.search.spatial_references = static_cast<int>(x);
     else if (key == "spatial_condition") o.search.spatial_min_condition = x;
+    else if (key == "orientation_max_disagreement") o.search.orientation_max_disagreement = x;
     else if (key == "part_share") o.search.part_share_tolerance = x;
     else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
     else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));
@@ -67,6 +68,11 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     if (!std::isfinite(x) || x < 0) throw InvalidInputError("prepare option '" + key + "' must be finite and >= 0");
     if (key == "orientation_centre_width") o.orientation_centre_width = x;
     else if (key == "orientation_min_purity") o.orientation_min_purity = x;
+    else if (key == "orientation_geodesic_centre") o.orientation_method = x != 0 ? OrientationMethod::GeodesicCentre
+                                                                                 : OrientationMethod::CanonicalForm;
+    else if (key == "canonical_samples") o.canonical_form.samples = static_cast<int>(x);
+    else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
+    else if (key == "orientation_min_chirality") o.orientation_min_chirality = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
@@ -189,6 +195,25 @@ void bind_match(py::module_& m) {
       py::arg("tolerances") = py::dict(),
       "Walk the search along a given correspondence: (source, target, level, first failing test or '') per pair, "
       "in search order (see explain_correspondence in correspondence_search.h).");
+  m.def(
+      "_candidates",
+      [](const PreparedShape& P, const PreparedShape& Q, const std::string& mode, bool orientation,
+         const std::vector<std::string>& disable, const py::dict& tolerances) {
+        MatchOptions o = options_from(mode, true, orientation, true, true, 300000, disable);
+        apply_tolerances(o, tolerances);
+        o.search.mode = o.mode;
+        SearchResult sr;
+        {
+          py::gil_scoped_release release;
+          sr = correspondence_search(P, Q, o.search);
+        }
+        std::vector<std::pair<std::vector<std::pair<int, int>>, double>> out;
+        for (auto& c : sr.candidates) out.emplace_back(std::move(c.matches), c.icd);
+        return out;
+      },
+      py::arg("source"), py::arg("target"), py::arg("mode") = "thesis", py::arg("orientation") = true,
+      py::arg("disable") = std::vector<std::string>{}, py::arg("tolerances") = py::dict(),
+      "The search's candidate correspondences (leaves) as (pairs, normalized ICD), lowest ICD first.");
   m.def(
       "_match_prepared",
       [](const PreparedShape& P, const PreparedShape& Q, const std::string& mode, bool partial, bool orientation,

@@ -83,6 +83,13 @@ def match(source, target, mode="thesis", partial=True, orientation=True, max_tre
     return result
 
 
+def candidates(source, target, mode="thesis", orientation=True, disable=(), tolerances=None):
+    """The combinatorial search's candidate correspondences between two PreparedShapes (the tree's
+    leaves that vote): a list of (pairs, icd), pairs as (source, target) feature ids, lowest
+    normalized ICD first. For analysing the voting and SA stages."""
+    return _native._candidates(source, target, mode, orientation, list(disable), dict(tolerances or {}))
+
+
 def explain(source, target, pairs, mode="thesis", orientation=True, disable=(), tolerances=None):
     """Walk the search tree along a given correspondence (two PreparedShapes, (source, target)
     feature pairs): a list of dicts {source, target, level, failed} in search order, ``failed``

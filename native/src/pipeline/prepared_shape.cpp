@@ -1,5 +1,7 @@
 #include "symcorr/pipeline/prepared_shape.h"
 
+#include "symcorr/embedding/oriented_canonical_form.h"
+
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -320,8 +322,17 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     }
     S.orientation_node.assign(F, false);
     for (int f : ends) S.orientation_node[f] = true;
+    const bool canonical = opt.orientation_method == OrientationMethod::CanonicalForm;
+    OrientedCanonicalForm form;
+    if (canonical && S.oriented) {
+      form = oriented_canonical_form(mesh, heat, opt.canonical_form);
+      if (!form.decided)
+        S.messages.push_back("orientation test silent for this shape: its canonical form could not be oriented "
+                             "(volume ratio " + std::to_string(form.volume_ratio).substr(0, 4) + ")");
+    }
     std::vector<Eigen::MatrixX3d> grads(F);
-    for (int f : ends) grads[f] = heat.face_gradients(D.col(f));
+    if (!canonical)
+      for (int f : ends) grads[f] = heat.face_gradients(D.col(f));
     auto unit_at = [&](const Eigen::MatrixX3d& g, int v) {
       Eigen::Vector3d s = Eigen::Vector3d::Zero();
       for (int fi : faces_at[v]) s += areas[fi] * g.row(fi).transpose();
@@ -338,6 +349,23 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
       for (size_t j = i + 1; j < ends.size(); ++j)
         for (size_t k = j + 1; k < ends.size(); ++k) {
           const int fa = ends[i], fb = ends[j], fc = ends[k];
+          if (canonical) {
+            // Chirality in the oriented canonical form; below the threshold: 0 (not used), else
+            // scaled so that it passes the search's confidence check.
+            double h = form.decided ? canonical_chirality(form, S.features[fa].surface_vertex,
+                                                          S.features[fb].surface_vertex,
+                                                          S.features[fc].surface_vertex)
+                                    : 0.0;
+            h = std::abs(h) < opt.orientation_min_chirality ? 0.0 : h / opt.orientation_min_chirality;
+            if (S.orientation_flipped) h = -h;
+            put(fa, fb, fc, h);
+            put(fb, fc, fa, h);
+            put(fc, fa, fb, h);
+            put(fb, fa, fc, -h);
+            put(fa, fc, fb, -h);
+            put(fc, fb, fa, -h);
+            continue;
+          }
           Eigen::Index x0 = 0;
           const Eigen::VectorXd sum = D.col(fa) + D.col(fb) + D.col(fc);
           if (!sum.allFinite()) continue;  // a point in another component

@@ -173,7 +173,10 @@ bool test_orientation(const SearchContext& c, int p, int q) {
       if ((hp > 0) == (hq > 0)) ++agree;
       else ++disagree;
     }
-  return disagree <= agree;
+  // Default: disagreements may not outnumber agreements. `orientation_max_disagreement` < 1
+  // tightens this to disagree ≤ that share of the decided triples (0: any disagreement rejects).
+  if (c.opt.orientation_max_disagreement >= 1.0) return disagree <= agree;
+  return disagree <= c.opt.orientation_max_disagreement * (agree + disagree);
 }
 
 }  // namespace symcorr::detail

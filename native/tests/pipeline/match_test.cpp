@@ -75,6 +75,20 @@ TEST(MatchTest, orientation_test_rejects_the_mirror_correspondence) {
   EXPECT_LT(match_position_error(P, Q, r), 0.1);
 }
 
+TEST(MatchTest, quadruped_left_right_mirror_keeps_left_and_right) {
+  // Left/right mirror of the generated quadruped (y -> -y): with the oriented canonical form the
+  // matcher pairs each leg with the leg at the same place, not with its mirror partner.
+  const MatchOptions o = MatchOptions::for_mode(MatchMode::Thesis);
+  const PreparedShape P = prepare_shape(make_quadruped(), o.prepare);
+  TriangleMesh m = P.mesh;
+  m.V.col(1) = -m.V.col(1);
+  m.F.col(1).swap(m.F.col(2));
+  const PreparedShape Q = prepare_shape(m, o.prepare);
+  const MatchResult r = match_prepared(P, Q, o);
+  ASSERT_GE(r.matches.size(), 6u) << r.reason;
+  EXPECT_LT(match_position_error(P, Q, r), 0.1);
+}
+
 TEST(MatchTest, shapes_without_common_structure_give_a_valid_result) {
   const MatchOptions o = MatchOptions::for_mode(MatchMode::Thesis);
   const PreparedShape stick = prepare_shape(make_stick(), o.prepare);

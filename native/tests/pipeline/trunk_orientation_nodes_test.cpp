@@ -121,8 +121,11 @@ TEST(OrientationHandednessTest,
      mirror_image_flips_every_confident_triple_and_a_move_keeps_them) {
   // The fuzzy centre. (The single-vertex rule, width 0, fails this: 2 confident triples keep
   // their sign on the exact mirror image, because the argmin vertex moves with the skeleton.)
-  for (const double width : {0.03}) {
+  // The default canonical form and the geodesic centre with a fuzzy centre.
+  for (const OrientationMethod method : {OrientationMethod::CanonicalForm, OrientationMethod::GeodesicCentre}) {
+    const double width = 0.03;
     PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
+    o.orientation_method = method;
     o.orientation_centre_width = width;
     const TriangleMesh m = make_quadruped();
     const PreparedShape P = prepare_shape(m, o);
@@ -149,7 +152,7 @@ TEST(OrientationHandednessTest,
     // The quadruped's legs, head and tail give confident triples (not all
     // ambiguous).
     EXPECT_GE(mirrored.nonzero, 4) << "compared " << mirrored.compared;
-    EXPECT_EQ(mirrored.same, 0) << "width " << width;
+    EXPECT_EQ(mirrored.same, 0) << "method " << static_cast<int>(method);
     EXPECT_GE(translated.nonzero, 4) << "compared " << translated.compared;
     EXPECT_EQ(translated.opposite, 0);
   }
@@ -162,6 +165,7 @@ TEST(OrientationHandednessTest,
   // in the fuzzy centre. The single-vertex rule (width 0) gives every triple a
   // confident sign anyway.
   PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
+  o.orientation_method = OrientationMethod::GeodesicCentre;
   o.orientation_centre_width = 0.03;
   const PreparedShape fuzzy = prepare_shape(make_humanoid(), o);
   o.orientation_centre_width = 0.0;

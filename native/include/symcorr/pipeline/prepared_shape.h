@@ -18,6 +18,7 @@
 #include "symcorr/core/progress.h"
 #include "symcorr/core/timer.h"
 #include "symcorr/diagnosis/structure_diagnosis.h"
+#include "symcorr/embedding/oriented_canonical_form.h"
 #include "symcorr/embedding/skeleton_embedding.h"
 #include "symcorr/features/feature_nodes.h"
 #include "symcorr/skeleton/extract_skeleton.h"
@@ -25,6 +26,16 @@
 #include "symcorr/voting/intersection_configuration.h"
 
 namespace symcorr {
+
+/// How the orientation test's handedness of feature triples is computed.
+enum class OrientationMethod {
+  /// Sign of det[y_a − o, y_b − o, y_c − o] in the oriented canonical form
+  /// (`embedding/oriented_canonical_form.h`): default.
+  CanonicalForm,
+  /// n·(g_a×g_b + g_b×g_c + g_c×g_a) at the triple's geodesic centre (session 2; unreliable where
+  /// the three shortest paths wrap a tube, see `orientation_centre_width`).
+  GeodesicCentre
+};
 
 /// Options of `prepare_shape`.
 struct PrepareOptions {
@@ -59,6 +70,13 @@ struct PrepareOptions {
   /// With a fuzzy centre: a triple whose centre holds both signs, |Σ⁺ − Σ⁻| < this × (Σ⁺ + Σ⁻)
   /// (area-weighted handedness of either sign), gets 0 (not used). Default 0.6.
   double orientation_min_purity = 0.6;
+  /// Handedness of the orientation test; default `CanonicalForm`. Measured on the ground-truth
+  /// feature correspondences of the 18 TOSCA harness pairs (confident triples agreeing /
+  /// disagreeing): canonical form 280 / 4, geodesic centre 262 / 72.
+  OrientationMethod orientation_method = OrientationMethod::CanonicalForm;
+  CanonicalFormOptions canonical_form;  ///< options of the canonical form (32 samples)
+  /// Canonical-form chirality below this |normalized det| counts as undecided (0); default 0.05.
+  double orientation_min_chirality = 0.05;
   ProgressCallback progress;           ///< optional progress callback
 };
 

@@ -71,6 +71,11 @@ struct SearchOptions {
   /// over all matches (`spatial_references` 0) 0.746 → 0.682.
   double spatial_min_condition = 0.0;
   double orientation_confidence = 0.25;      ///< |n·(g×g)| a triple needs to count in the orientation test; default 0.25
+  /// Orientation test: ≥ 1 (default) cuts a branch when disagreeing triples outnumber agreeing ones;
+  /// a value in [0, 1) cuts it when disagreements exceed that share of the decided triples
+  /// (0 = any confident disagreement rejects; meant for reliable handedness, see
+  /// `PrepareOptions::orientation_centre_width`).
+  double orientation_max_disagreement = 1.0;
   std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true}};
                                              ///< per-test switch (index = PruneTest)
   long long max_tree_nodes = 300000;         ///< node budget; the search stops and reports when hit

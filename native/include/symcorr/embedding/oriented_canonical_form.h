@@ -1,0 +1,74 @@
+#pragma once
+/// \file oriented_canonical_form.h
+/// \brief An intrinsic, pose-normalized embedding of the surface whose mirror ambiguity is
+/// removed by the surface orientation (for the orientation test, beyond the thesis).
+/// \ingroup embedding
+///
+/// Geodesic distances do not change under a mirror map, so any embedding built from them (the
+/// skeleton MDS, a canonical form) is defined only up to a reflection, and intrinsic cues cannot
+/// tell a left limb from a right one. An oriented surface can: a mirror map reverses the
+/// orientation. This stage embeds the whole surface in R³ from geodesic distances and then
+/// chooses the reflection under which the embedded surface keeps its orientation (positive
+/// signed volume). Positions in that frame are pose-invariant *and* chirality-preserving, so the
+/// sign of det[y_a − o, y_b − o, y_c − o] for three surface points is the same on every pose of a
+/// shape and flips on its mirror image.
+///
+/// Steps:
+/// 1. `samples` farthest-point samples by heat-method geodesics (deterministic: the first one is
+///    the vertex farthest from vertex 0 in the largest component; ties to the lowest index).
+/// 2. Classical MDS of their squared geodesic distances (double centring, eigenvectors of the
+///    `candidate_axes` largest eigenvalues).
+/// 3. Landmark MDS (de Silva & Tenenbaum 2004): every vertex of the component is placed from its
+///    squared distances to the samples, y = −½ L^# (δ − mean δ).
+/// 4. Axes: the two leading ones, plus the candidate axis k ≥ 3 under which the embedded mesh is
+///    closest to an orientation-consistent immersion, i.e. with the largest |V_signed| / V_abs
+///    (V_signed = Σ_faces det[y0, y1, y2] / 6, V_abs the same sum of absolute values). Why not
+///    simply the third axis: on TOSCA humans the third axis separates arms from legs and the
+///    embedded body is flat (ratio 0.00–0.02); the torso's front/back thickness is the fifth
+///    axis (ratio 0.90–0.95). Quadrupeds use the third (0.97–0.99).
+/// 5. The chosen axis is negated when V_signed < 0. The frame is *decided* when the ratio is at
+///    least `min_volume_ratio`.
+///
+/// Measured (32 samples) on the ground-truth feature correspondences of the 18 TOSCA harness
+/// pairs, triples of orientation features with |normalized det| ≥ 0.05 on both shapes: the signs
+/// agree on 280 triples and disagree on 4 (the geodesic-centre handedness of session 2: 262 / 72,
+/// about half wrong on the human pairs). Volume ratios: TOSCA 0.89–0.98, SHREC humans 0.69–0.92,
+/// SHREC ants 0.23–0.96 (thin legs fold the embedding; 83→84 then agree 34 / disagree 25).
+
+#include <Eigen/Core>
+#include <vector>
+
+#include "symcorr/core/mesh.h"
+#include "symcorr/geodesics/heat_method.h"
+
+namespace symcorr {
+
+/// Options of `oriented_canonical_form`.
+struct CanonicalFormOptions {
+  int samples = 32;              ///< farthest-point samples (≥ 4); default 32
+  int candidate_axes = 10;       ///< eigen-directions searched for the third axis (≥ 3); default 10
+  double min_volume_ratio = 0.5; ///< |V_signed| / V_abs needed to decide the reflection; default 0.5
+};
+
+/// Result of `oriented_canonical_form`.
+struct OrientedCanonicalForm {
+  RowMatrixX3d positions;         ///< #V×3 embedded vertices (rows of other components: the centroid)
+  Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();  ///< area-weighted centroid of the embedded component
+  std::vector<bool> in_component; ///< #V vertex belongs to the embedded (largest) component
+  std::vector<int> samples;       ///< the farthest-point samples
+  int third_axis = 2;             ///< index of the eigen-direction used as the third axis
+  double volume_ratio = 0.0;      ///< V_signed / V_abs after the fix (≥ 0)
+  bool decided = false;           ///< volume_ratio ≥ min_volume_ratio
+};
+
+/// \brief Build the oriented canonical form of `mesh` with the heat-method solver `heat` of the
+/// same mesh (see the file comment). Never throws on a valid solver; tiny or degenerate meshes
+/// give `decided == false`.
+OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const HeatMethodSolver& heat,
+                                              const CanonicalFormOptions& options = {});
+
+/// Chirality of three embedded points: det[y_a − o, y_b − o, y_c − o] / (|y_a − o| |y_b − o| |y_c − o|)
+/// in [−1, 1] (0 when a point coincides with the centroid).
+double canonical_chirality(const OrientedCanonicalForm& form, int vertex_a, int vertex_b, int vertex_c);
+
+}  // namespace symcorr

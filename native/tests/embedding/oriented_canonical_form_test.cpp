@@ -1,0 +1,111 @@
+#include "symcorr/embedding/oriented_canonical_form.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "symcorr/shapes/procedural.h"
+
+using namespace symcorr;
+
+namespace {
+
+// Mirror image about the plane `axis` = 0 with the winding reversed (still outward-facing).
+TriangleMesh mirrored(const TriangleMesh& m, int axis) {
+  TriangleMesh r = m;
+  r.V.col(axis) = -r.V.col(axis);
+  r.F.col(1).swap(r.F.col(2));
+  return r;
+}
+
+// A rigid motion: rotation about z by 0.7 rad and a translation.
+TriangleMesh moved(const TriangleMesh& m) {
+  TriangleMesh r = m;
+  const double c = std::cos(0.7), s = std::sin(0.7);
+  for (int i = 0; i < r.n_vertices(); ++i) {
+    const Eigen::RowVector3d p = m.V.row(i);
+    r.V.row(i) << c * p[0] - s * p[1] + 2.0, s * p[0] + c * p[1] - 1.0, p[2] + 0.5;
+  }
+  return r;
+}
+
+struct SignCount {
+  int decided = 0, same = 0, opposite = 0;
+};
+
+// Compare the chirality of triples of the first form's samples on both forms (same vertex ids).
+SignCount compare(const OrientedCanonicalForm& a, const OrientedCanonicalForm& b) {
+  SignCount c;
+  const auto& s = a.samples;
+  for (size_t i = 0; i < s.size(); ++i)
+    for (size_t j = i + 1; j < s.size(); ++j)
+      for (size_t k = j + 1; k < s.size(); ++k) {
+        const double x = canonical_chirality(a, s[i], s[j], s[k]), y = canonical_chirality(b, s[i], s[j], s[k]);
+        if (std::abs(x) < 0.1 || std::abs(y) < 0.1) continue;
+        ++c.decided;
+        (x > 0) == (y > 0) ? ++c.same : ++c.opposite;
+      }
+  return c;
+}
+
+}  // namespace
+
+TEST(OrientedCanonicalFormTest, quadruped_is_decided_and_its_mirror_image_flips_every_triple) {
+  const TriangleMesh m = make_quadruped();
+  const HeatMethodSolver heat(m);
+  const OrientedCanonicalForm P = oriented_canonical_form(m, heat);
+  EXPECT_TRUE(P.decided);
+  EXPECT_GT(P.volume_ratio, 0.8);
+  EXPECT_EQ(static_cast<int>(P.samples.size()), 32);
+  for (int axis : {0, 1}) {  // head/tail mirror and left/right mirror
+    const TriangleMesh mm = mirrored(m, axis);
+    const OrientedCanonicalForm Q = oriented_canonical_form(mm, HeatMethodSolver(mm));
+    ASSERT_TRUE(Q.decided);
+    const SignCount c = compare(P, Q);
+    EXPECT_GT(c.decided, 100) << "axis " << axis;
+    // The frame is fixed by the surface orientation, not by the (intrinsic, mirror-blind) MDS.
+    EXPECT_LE(c.same, c.decided / 50) << "axis " << axis;
+  }
+}
+
+TEST(OrientedCanonicalFormTest, rigid_motion_keeps_every_triple) {
+  const TriangleMesh m = make_quadruped();
+  const OrientedCanonicalForm P = oriented_canonical_form(m, HeatMethodSolver(m));
+  const TriangleMesh mm = moved(m);
+  const OrientedCanonicalForm Q = oriented_canonical_form(mm, HeatMethodSolver(mm));
+  ASSERT_TRUE(P.decided && Q.decided);
+  const SignCount c = compare(P, Q);
+  EXPECT_GT(c.decided, 100);
+  EXPECT_LE(c.opposite, c.decided / 50);
+}
+
+TEST(OrientedCanonicalFormTest, humanoid_frame_is_decided_by_a_later_axis_if_needed) {
+  const TriangleMesh m = make_humanoid();
+  const OrientedCanonicalForm P = oriented_canonical_form(m, HeatMethodSolver(m));
+  EXPECT_TRUE(P.decided) << "volume ratio " << P.volume_ratio << " axis " << P.third_axis;
+  EXPECT_GE(P.third_axis, 2);
+  const TriangleMesh mm = mirrored(m, 0);
+  const OrientedCanonicalForm Q = oriented_canonical_form(mm, HeatMethodSolver(mm));
+  const SignCount c = compare(P, Q);
+  EXPECT_GT(c.decided, 50);
+  EXPECT_LE(c.same, c.decided / 50);
+}
+
+TEST(OrientedCanonicalFormTest, tiny_or_split_meshes_give_an_undecided_or_partial_form) {
+  TriangleMesh tri;
+  tri.V.resize(3, 3);
+  tri.V << 0, 0, 0, 1, 0, 0, 0, 1, 0;
+  tri.F.resize(1, 3);
+  tri.F << 0, 1, 2;
+  const OrientedCanonicalForm t = oriented_canonical_form(tri, HeatMethodSolver(tri));
+  EXPECT_FALSE(t.decided);
+  // Two components: only the larger one is embedded; the other sits at the centroid.
+  const TriangleMesh big = make_quadruped(), small = make_stick(0.3, 0.03);
+  TriangleMesh both = merge_meshes({big, small});
+  const OrientedCanonicalForm b = oriented_canonical_form(both, HeatMethodSolver(both));
+  EXPECT_TRUE(b.decided);
+  int in = 0;
+  for (bool x : b.in_component) in += x;
+  EXPECT_EQ(in, big.n_vertices());
+  EXPECT_DOUBLE_EQ(canonical_chirality(b, big.n_vertices(), b.samples[0], b.samples[1]), 0.0);
+}
