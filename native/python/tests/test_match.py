@@ -79,3 +79,21 @@ def test_prepare_options_are_applied_and_checked(symcorr, demo):
         symcorr.prepare((V, F), options={"orientation_centre_width": -1.0})
     with pytest.raises(symcorr.Error):
         symcorr.prepare((V, F), options={"no_such_option": 1.0})
+
+
+def test_candidates_are_sorted_and_contain_the_identity(symcorr, demo):
+    A = symcorr.prepare(str(demo / "humanoid.obj"))
+    cands = symcorr.candidates(A, A)
+    assert cands, "the search found no candidate"
+    icds = [icd for _, icd in cands]
+    assert icds == sorted(icds) and all(x >= 0 for x in icds)
+    for pairs, _ in cands:
+        assert len({a for a, _ in pairs}) == len(pairs) == len({b for _, b in pairs})  # 1-1
+        assert all(0 <= a < A.n_features and 0 <= b < A.n_features for a, b in pairs)
+    longest = max(len(p) for p, _ in cands)
+    assert any(len(p) == longest and all(a == b for a, b in p) for p, _ in cands)
+    assert len(A.orientation_nodes) >= 3
+    a, b, c = A.orientation_nodes[:3]
+    assert A.handedness(a, b, c) == -A.handedness(b, a, c)
+    with pytest.raises(symcorr.Error):
+        A.handedness(0, 0, A.n_features)
