@@ -1,4 +1,9 @@
-"""Rig transfer: a rigged generated human onto a differently tessellated, moved copy."""
+"""Rig transfer: a rigged generated human onto a differently tessellated, moved copy.
+
+The human has feet pointing forward ("humanoid_feet"): the plain generated humanoid is front/back
+symmetric, so a 180° turn about its vertical axis maps it onto itself with left and right
+exchanged; no cue can then tell which arm is the left one, and "arm.L lands on the left arm" would
+only test a tie-break."""
 import math
 
 import bpy
@@ -56,8 +61,8 @@ def rig_humanoid(obj):
 
 
 def _matched_pair():
-    src = add_shape("humanoid", "Src", voxel=0.03)
-    tgt = add_shape("humanoid", "Tgt", voxel=0.035)  # another tessellation of the same body
+    src = add_shape("humanoid_feet", "Src", voxel=0.03)
+    tgt = add_shape("humanoid_feet", "Tgt", voxel=0.035)  # another tessellation of the same body
     tgt.location = (3.0, 1.0, 0.0)
     tgt.rotation_euler = (0.0, 0.0, 0.7)
     tgt.scale = (1.2, 1.2, 1.2)

@@ -4,6 +4,8 @@
 #include <tuple>
 
 #include "bindings.h"
+#include "symcorr/embedding/oriented_canonical_form.h"
+#include "symcorr/geodesics/heat_method.h"
 #include "symcorr/io/match_json.h"
 #include "symcorr/pipeline/match.h"
 
@@ -48,6 +50,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
     else if (key == "orientation_confidence") o.search.orientation_confidence = x;
     else if (key == "spatial_references") o.search.spatial_references = static_cast<int>(x);
+    else if (key == "spatial_consistent_references") o.search.spatial_consistent_references = x != 0;
     else if (key == "spatial_condition") o.search.spatial_min_condition = x;
     else if (key == "orientation_max_disagreement") o.search.orientation_max_disagreement = x;
     else if (key == "part_share") o.search.part_share_tolerance = x;
@@ -176,6 +179,31 @@ void bind_match(py::module_& m) {
       },
       py::arg("source"), py::arg("target"), py::arg("pairs"),
       "Normalized intersection-configuration distance of a correspondence given as (source, target) feature pairs.");
+  m.def(
+      "oriented_canonical_form",
+      [](const py::object& V, const py::object& F, int samples, double min_volume_ratio) {
+        const TriangleMesh mesh = mesh_from_arrays(V, F);
+        CanonicalFormOptions o;
+        o.samples = samples;
+        o.min_volume_ratio = min_volume_ratio;
+        OrientedCanonicalForm c;
+        {
+          py::gil_scoped_release release;
+          const HeatMethodSolver heat(mesh);
+          c = oriented_canonical_form(mesh, heat, o);
+        }
+        py::dict d;
+        d["positions"] = Eigen::MatrixXd(c.positions);
+        d["centroid"] = Eigen::Vector3d(c.centroid.transpose());
+        d["samples"] = c.samples;
+        d["third_axis"] = c.third_axis;
+        d["volume_ratio"] = c.volume_ratio;
+        d["decided"] = c.decided;
+        return d;
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("samples") = 32, py::arg("min_volume_ratio") = 0.5,
+      "Oriented canonical form of a mesh (embedding/oriented_canonical_form.h): dict with positions (#V x 3), "
+      "centroid, samples, third_axis, volume_ratio, decided.");
   m.def(
       "_explain",
       [](const PreparedShape& P, const PreparedShape& Q, const std::vector<std::pair<int, int>>& pairs,

@@ -24,6 +24,7 @@ void bind_shapes(py::module_& m) {
           py::gil_scoped_release release;
           if (name == "quadruped") mesh = make_quadruped(o);
           else if (name == "humanoid") mesh = make_humanoid(o);
+          else if (name == "humanoid_feet") mesh = make_humanoid_with_feet(o);
           else if (name == "octopus") mesh = make_octopus(limbs > 0 ? limbs : 8, o);
           else if (name == "limbed") mesh = make_limbed_body(limbs > 0 ? limbs : 4, 0.7, o);
           else if (name == "torus") mesh = make_torus(0.5, 0.16, o);
@@ -31,12 +32,12 @@ void bind_shapes(py::module_& m) {
           else if (name == "stick") mesh = make_stick(1.6, 0.08, o);
           else
             throw InvalidInputError("unknown shape '" + name +
-                                    "' (quadruped, humanoid, octopus, limbed, torus, double_torus, stick)");
+                                    "' (quadruped, humanoid, humanoid_feet, octopus, limbed, torus, double_torus, stick)");
         }
         return arrays(mesh);
       },
       py::arg("name"), py::arg("voxel_size") = 0.02, py::arg("limbs") = 0,
-      "Generated closed test shape as (vertices, faces): quadruped, humanoid, octopus, limbed, torus, "
+      "Generated closed test shape as (vertices, faces): quadruped, humanoid, humanoid_feet, octopus, limbed, torus, "
       "double_torus, stick. `limbs` sets the leg count of octopus / limbed.");
 }
 

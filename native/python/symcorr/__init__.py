@@ -24,6 +24,7 @@ from ._native import (  # noqa: F401
     landmark_map,
     landmark_maps,
     make_shape,
+    oriented_canonical_form,
     read_mesh,
     read_skeleton,
     skeleton_distances,

@@ -126,10 +126,17 @@ bool test_spatial(const SearchContext& c, int p, int q) {
   const int part_p = c.P.embedding.part[np], part_q = c.Q.embedding.part[nq];
   std::vector<std::pair<int, int>> refs;  // feature pairs giving the reference vectors
   if (c.opt.mode == MatchMode::Thesis) {
+    // The partner and core vectors are hypotheses (p's partner corresponds to q's partner); with
+    // `spatial_consistent_references` a hypothesis the partial correspondence already contradicts
+    // (one of them matched to something else) is not used.
+    auto usable = [&](int a, int b) {
+      if (!c.opt.spatial_consistent_references) return true;
+      return c.match_of_p[a] == b || (c.match_of_p[a] < 0 && c.match_of_q[b] < 0);
+    };
     const int ps = c.P.partner[p], qs = c.Q.partner[q];
-    if (ps >= 0 && qs >= 0) refs.push_back({ps, qs});
+    if (ps >= 0 && qs >= 0 && usable(ps, qs)) refs.push_back({ps, qs});
     const int pc = c.P.core_feature[p], qc = c.Q.core_feature[q];
-    if (pc >= 0 && qc >= 0 && pc != p && qc != q) refs.push_back({pc, qc});
+    if (pc >= 0 && qc >= 0 && pc != p && qc != q && usable(pc, qc)) refs.push_back({pc, qc});
   }
   for (auto it = c.matched.rbegin(); it != c.matched.rend(); ++it) refs.push_back(*it);
   // References in the same MDS part on both sides, each pair once, at most spatial_references.

@@ -327,6 +327,13 @@ TriangleMesh make_humanoid(const ShapeOptions& opts) {
   return mesh_from_primitives(humanoid_primitives(), opts);
 }
 
+TriangleMesh make_humanoid_with_feet(const ShapeOptions& opts) {
+  std::vector<Primitive> p = humanoid_primitives();
+  for (double side : {1.0, -1.0})
+    p.push_back(Primitive::capsule({side * 0.2, 0, 0.07}, {side * 0.21, -0.17, 0.04}, 0.05, 0.035));  // foot
+  return mesh_from_primitives(p, opts);
+}
+
 TriangleMesh make_torus(double major, double minor, const ShapeOptions& opts) {
   require(positive_finite(major) && positive_finite(minor) && minor < major,
           "make_torus: need 0 < minor < major");

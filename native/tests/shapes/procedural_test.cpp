@@ -118,6 +118,17 @@ TEST(ProceduralShapesTest, humanoid_is_closed_single_component) {
   expect_closed_shape(make_humanoid(), 2, "humanoid");
 }
 
+TEST(ProceduralShapesTest, humanoid_with_feet_is_closed_and_front_back_asymmetric) {
+  const TriangleMesh m = make_humanoid_with_feet();
+  expect_closed_shape(m, 2, "humanoid with feet");
+  // The feet reach forward (−y) and nothing reaches as far backward.
+  const double front = -m.V.col(1).minCoeff(), back = m.V.col(1).maxCoeff();
+  EXPECT_GT(front, 0.18);
+  EXPECT_LT(back, 0.14);
+  // Still mirror-symmetric left/right: the x extent is the same on both sides.
+  EXPECT_NEAR(m.V.col(0).maxCoeff(), -m.V.col(0).minCoeff(), 0.02);
+}
+
 TEST(ProceduralShapesTest, limbed_body_is_closed_single_component_for_any_limb_count) {
   for (int k : {0, 1, 2, 3, 4, 5, 6, 8, 12})
     expect_closed_shape(make_limbed_body(k), 2, "limbed_body k=" + std::to_string(k));

@@ -64,6 +64,10 @@ struct SearchOptions {
   /// matches, each pair once); 3 = the thesis (A = Y X⁻¹), more = least squares, 0 = every
   /// match in the same sub-skeleton. Default 3.
   int spatial_references = 3;
+  /// Spatial test: the symmetric-partner and core vectors are used only when the current partial
+  /// correspondence does not contradict them (the two partners/cores matched to each other, or
+  /// both unmatched); default false (thesis: always used).
+  bool spatial_consistent_references = false;
   /// Spatial test: also skip (pass) when the smallest singular value of the reference vectors is
   /// below this × the largest (nearly coplanar vectors make A ill-conditioned); default 0 (off:
   /// only the thesis's near-singular check). Measured with ε_RD 2.5 over 4 translated copies:

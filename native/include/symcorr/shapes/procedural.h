@@ -140,6 +140,12 @@ std::vector<Primitive> humanoid_primitives();
 /// legs + spine), no loop. Genus 0.
 TriangleMesh make_humanoid(const ShapeOptions& opts = {});
 
+/// \brief `make_humanoid` with feet pointing forward (−y) from the ankles: the feet break the
+/// humanoid's front/back symmetry. Without them a 180° turn about the vertical axis maps the body
+/// onto itself with left and right exchanged, an orientation-preserving isometry, so no intrinsic or
+/// orientation cue can tell its left from its right.
+TriangleMesh make_humanoid_with_feet(const ShapeOptions& opts = {});
+
 /// \brief Torus around the z axis (major radius `major`, tube radius `minor`,
 /// centred at the origin). Expected skeleton: a single cycle (1 loop, no end,
 /// no junction). Genus 1 (Euler characteristic 0).
