@@ -45,6 +45,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     if (!std::isfinite(x) || x < 0) throw InvalidInputError("tolerance '" + key + "' must be finite and >= 0");
     if (key == "centricity") o.search.centricity_tolerance = x;
     else if (key == "trunk_distance") o.search.trunk_tolerance = x;
+    else if (key == "trunk_core_share") o.search.trunk_core_share_tolerance = x;
     else if (key == "path_length") o.search.path_length_tolerance = x;
     else if (key == "path_radius") o.search.path_radius_tolerance = x;
     else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;

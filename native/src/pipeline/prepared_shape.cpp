@@ -206,6 +206,16 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   if (opt.trunk_by_paired)
     for (size_t c = 0; c < td_max.size(); ++c)
       if (td_paired[c] > 0) td_max[c] = td_paired[c];
+  // Share of the skeleton's length that lies on core paths (the trunk test compares trunk
+  // distances only between shapes whose cores are comparable).
+  {
+    double core_len = 0.0, total_len = 0.0;
+    for (int e = 0; e < sk.n_edges(); ++e) total_len += skeleton_edge_length(sk, e);
+    for (const auto& path : S.structure.core_paths)
+      for (size_t k = 1; k < path.size(); ++k)
+        core_len += (sk.positions.row(path[k]) - sk.positions.row(path[k - 1])).norm();
+    S.core_share = total_len > 0 && !S.structure.core_paths.empty() ? core_len / total_len : kNaN;
+  }
   S.centricity.resize(F);
   S.trunk.resize(F);
   S.part.resize(F);

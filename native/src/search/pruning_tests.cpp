@@ -26,6 +26,11 @@ bool test_centricity(const SearchContext& c, int p, int q) {
 bool test_trunk_distance(const SearchContext& c, int p, int q) {
   const double a = c.P.trunk[p], b = c.Q.trunk[q];
   if (!std::isfinite(a) || !std::isfinite(b)) return true;  // no dominating core on one side
+  // Cores of very different extent (one shape's symmetry axis covers the spine, the other's only
+  // the shoulders) make trunk distances incomparable.
+  if (!std::isfinite(c.P.core_share) || !std::isfinite(c.Q.core_share) ||
+      relative_difference(c.P.core_share, c.Q.core_share) > c.opt.trunk_core_share_tolerance)
+    return true;
   // Core nodes themselves have trunk distance 0 on both sides.
   if (a == 0.0 && b == 0.0) return true;
   return relative_difference(a, b) <= c.opt.trunk_tolerance;

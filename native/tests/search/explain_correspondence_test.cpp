@@ -1,5 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "symcorr/pipeline/match.h"
 #include "symcorr/search/correspondence_search.h"
 #include "symcorr/shapes/procedural.h"
@@ -48,4 +51,31 @@ TEST(ExplainCorrespondenceTest, a_junction_matched_to_an_end_is_rejected_by_the_
   o.enabled[static_cast<int>(PruneTest::Kind)] = false;
   for (const auto& x : explain_correspondence(P, P, {{junction, end}, {end, junction}}, o))
     EXPECT_NE(x.failed_test, static_cast<int>(PruneTest::Kind));
+}
+
+TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_incomparable_cores) {
+  // A copy of the humanoid whose trunk distances are all doubled fails the trunk test somewhere
+  // on the identity; when its core share is also made very different and
+  // `trunk_core_share_tolerance` is small, the trunk test no longer applies.
+  const PreparedShape& P = humanoid();
+  PreparedShape Q = P;
+  for (double& t : Q.trunk)
+    if (std::isfinite(t) && t > 0) t = std::min(1.0, 3.0 * t + 0.5);
+  std::vector<std::pair<int, int>> identity;
+  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
+  SearchOptions o;
+  auto trunk_failures = [&](const SearchOptions& so) {
+    int n = 0;
+    for (const auto& v : explain_correspondence(P, Q, identity, so))
+      n += v.failed_test == static_cast<int>(PruneTest::TrunkDistance);
+    return n;
+  };
+  ASSERT_TRUE(std::isfinite(P.core_share));
+  EXPECT_GT(P.core_share, 0.0);
+  EXPECT_LT(P.core_share, 1.0);
+  EXPECT_GE(trunk_failures(o), 1);
+  Q.core_share = 3.0 * P.core_share;
+  EXPECT_GE(trunk_failures(o), 1);  // default tolerance 2: always applies
+  o.trunk_core_share_tolerance = 0.3;
+  EXPECT_EQ(trunk_failures(o), 0);
 }

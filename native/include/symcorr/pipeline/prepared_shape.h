@@ -92,6 +92,7 @@ struct PreparedShape {
   SkeletonEmbedding embedding;               ///< MDS positions per sub-skeleton
   std::vector<double> centricity;            ///< #F normalized centricity (within the sub-skeleton)
   std::vector<double> trunk;                 ///< #F normalized trunk distance (NaN without a dominating core)
+  double core_share = 0.0;                   ///< core-path length / skeleton length (NaN without a core path)
   std::vector<int> closest_junction;         ///< #F closest junction feature (-1 if none)
   std::vector<int> partner;                  ///< #F symmetric partner feature (-1 if none)
   std::vector<int> symmetry_core;            ///< #F feature id of the node's symmetry core (-1 if none)

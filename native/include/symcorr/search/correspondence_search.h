@@ -55,6 +55,10 @@ struct SearchOptions {
   double part_share_tolerance = 0.5;         ///< kind test also compares the features' sub-skeleton length shares; default 0.5
   double centricity_tolerance = 0.25;        ///< ε_C of eq. 3.1; default 0.25
   double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
+  /// The trunk test applies only when the two shapes' core shares (core-path length / skeleton
+  /// length) differ by at most this relative difference; default 2 (always: the largest possible
+  /// relative difference is 2).
+  double trunk_core_share_tolerance = 2.0;
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
   double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
   /// ε_RD; default 2.5. Measured over 4 translated copies of every harness pair (thesis strict,
