@@ -77,6 +77,8 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "canonical_samples") o.canonical_form.samples = static_cast<int>(x);
     else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
     else if (key == "orientation_min_chirality") o.orientation_min_chirality = x;
+    else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
+    else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
