@@ -355,6 +355,15 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
       for (int k = 0; k < 3; ++k) vertex_area[mesh.F(fi, k)] += areas[fi] / 3.0;
     S.handedness.assign(static_cast<size_t>(F) * F * F, 0.0);
     auto put = [&](int x, int y, int z, double h) { S.handedness[(static_cast<size_t>(x) * F + y) * F + z] = h; };
+    // All six orderings of a triple: even permutations keep the sign, odd ones flip it.
+    auto put_triple = [&](int a, int b, int c, double h) {
+      put(a, b, c, h);
+      put(b, c, a, h);
+      put(c, a, b, h);
+      put(b, a, c, -h);
+      put(a, c, b, -h);
+      put(c, b, a, -h);
+    };
     for (size_t i = 0; i < ends.size(); ++i)
       for (size_t j = i + 1; j < ends.size(); ++j)
         for (size_t k = j + 1; k < ends.size(); ++k) {
@@ -368,12 +377,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
                                     : 0.0;
             h = std::abs(h) < opt.orientation_min_chirality ? 0.0 : h / opt.orientation_min_chirality;
             if (S.orientation_flipped) h = -h;
-            put(fa, fb, fc, h);
-            put(fb, fc, fa, h);
-            put(fc, fa, fb, h);
-            put(fb, fa, fc, -h);
-            put(fa, fc, fb, -h);
-            put(fc, fb, fa, -h);
+            put_triple(fa, fb, fc, h);
             continue;
           }
           Eigen::Index x0 = 0;
@@ -411,13 +415,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
           } else {
             h = h_at(static_cast<int>(x0));
           }
-          // Even permutations keep the sign, odd ones flip it.
-          put(fa, fb, fc, h);
-          put(fb, fc, fa, h);
-          put(fc, fa, fb, h);
-          put(fb, fa, fc, -h);
-          put(fa, fc, fb, -h);
-          put(fc, fb, fa, -h);
+          put_triple(fa, fb, fc, h);
         }
   }
   report_progress(opt.progress, "prepare", 1.0);
