@@ -3,7 +3,8 @@
 
 usage: PYTHONPATH=build/python python3 docs/engine_figures.py DEMO_DIR OUT_DIR
 DEMO_DIR holds quadruped.obj and humanoid.obj from `symcorr demo --out DEMO_DIR`.
-Writes OUT_DIR/symmetry_humanoid.png, symmetry_quadruped.png and match_humanoid.png.
+Writes OUT_DIR/symmetry_humanoid.png, symmetry_quadruped.png, match_humanoid.png and
+canonical_form.png (the oriented canonical form of the orientation test, generated shapes only).
 """
 import os
 import sys
@@ -92,12 +93,45 @@ def match_figure(path, out):
     plt.close(fig)
 
 
+def canonical_form_figure(out):
+    """Generated quadruped and humanoid with feet, each beside its oriented canonical form and the
+    canonical form of its left/right mirror image; colour = the original x (left/right)."""
+    fig = plt.figure(figsize=(12, 7.2))
+    for row, name in enumerate(("quadruped", "humanoid_feet")):
+        V, F = symcorr.make_shape(name, 0.03)
+        Vm = V.copy()
+        Vm[:, 0 if name == "humanoid_feet" else 1] *= -1  # left/right mirror
+        Fm = F[:, [0, 2, 1]].copy()
+        side = V[:, 0] if name == "humanoid_feet" else V[:, 1]
+        panels = [("input", V, None), ("canonical form", None, symcorr.oriented_canonical_form(V, F)),
+                  ("canonical form of the mirror image", None, symcorr.oriented_canonical_form(Vm, Fm))]
+        for col, (title, P, cf) in enumerate(panels):
+            ax = fig.add_subplot(2, 3, 3 * row + col + 1, projection="3d")
+            X = P if P is not None else cf["positions"]
+            c = side if col < 2 else -side  # mirror: the same vertex is on the other side
+            step = max(1, len(X) // 4000)
+            ax.scatter(X[::step, 0], X[::step, 1], X[::step, 2], c=c[::step], cmap="coolwarm", s=2)
+            if cf is not None:
+                title += "\naxes 1, 2, %d; volume ratio %.2f" % (cf["third_axis"] + 1, cf["volume_ratio"])
+            ax.set_title("%s: %s" % (name, title), fontsize=9)
+            ax.set_box_aspect(np.ptp(X, axis=0) + 1e-9)
+            ax.set_axis_off()
+    fig.suptitle("Oriented canonical form. Colour: left/right in space of each vertex in the mesh it comes from. "
+                 "The forms of a shape and of its mirror image put each spatial side in the same place\n(the "
+                 "frame follows the surface orientation), so a vertex and its mirror copy land on opposite sides "
+                 "and the handedness of matched triples flips.", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+
+
 def main():
     demo, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
     symmetry_figure(os.path.join(demo, "humanoid.obj"), os.path.join(out, "symmetry_humanoid.png"), "humanoid")
     symmetry_figure(os.path.join(demo, "quadruped.obj"), os.path.join(out, "symmetry_quadruped.png"), "quadruped")
     match_figure(os.path.join(demo, "humanoid.obj"), os.path.join(out, "match_humanoid.png"))
+    canonical_form_figure(os.path.join(out, "canonical_form.png"))
 
 
 if __name__ == "__main__":

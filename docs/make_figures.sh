@@ -28,6 +28,7 @@ SYM="$BUILD/bin/symcorr"
 
 echo "[figures] generated shapes -> $W"
 "$SYM" demo --out "$W" > /dev/null                       # quadruped, humanoid + their skeletons
+$PY "$ROOT/docs/engine_figures.py" "$W" "$IMG"             # symmetry, match, canonical form
 cat > "$W/gen_shapes.cpp" <<'EOF'
 // Writes the generated test shapes used by the docs figures (OBJ, file order kept).
 #include <cstdio>
