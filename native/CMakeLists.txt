@@ -32,7 +32,7 @@ if(SYMCORR_BUILD_TESTS)
   find_package(GTest REQUIRED)
   file(GLOB_RECURSE SYMCORR_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/tests/*_test.cpp)
   add_executable(symcorr_tests ${SYMCORR_TEST_SOURCES})
-  target_include_directories(symcorr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests)
+  target_include_directories(symcorr_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/tests ${CMAKE_CURRENT_SOURCE_DIR}/src)  # src: private headers under test
   target_link_libraries(symcorr_tests PRIVATE symcorr_core GTest::gtest GTest::gtest_main)
   # Real-data tests read ../shared/data (relative to the repo root) unless SYMCORR_DATA is set.
   target_compile_definitions(symcorr_tests PRIVATE

@@ -350,7 +350,7 @@ class Runner:
             row["match_timings_ms"] = res.get("timings_ms", {})
             st = res.get("stats", {})
             row["stats"] = {k: st.get(k) for k in ("budget_hit", "tree_nodes_visited", "candidates", "icd",
-                                                    "sa_iterations", "sa_accepted")}
+                                                    "sa_iterations", "sa_accepted", "sa_initial_paths")}
             row["messages"] = list(res.get("messages", []))
             src, tgt = res["source"], res["target"]
             row["oriented"] = [src.get("oriented"), tgt.get("oriented")]

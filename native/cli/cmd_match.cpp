@@ -110,7 +110,8 @@ int cmd_match(int argc, char** argv) {
                 << " matches" << (r.search.budget_hit ? " (node budget hit)" : "") << "\n  pruned:";
       for (int t = 0; t < kPruneTestCount; ++t)
         std::cout << " " << prune_test_name(static_cast<PruneTest>(t)) << "=" << r.search.pruned[t];
-      std::cout << "\nSA iteration: " << r.sa.iterations << " rounds, " << r.sa.accepted << " accepted, ICD "
+      std::cout << "\nSA iteration: " << r.sa.initial_paths << " initial paths, " << r.sa.iterations << " rounds, "
+                << r.sa.accepted << " accepted, ICD "
                 << r.sa.icd << "\n";
       for (const auto& m : r.messages) std::cout << "note: " << m << "\n";
       std::cout << "timings:\n" << format_timings(r.timings);

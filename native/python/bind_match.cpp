@@ -143,6 +143,12 @@ void bind_match(py::module_& m) {
           },
           py::arg("a"), py::arg("b"), py::arg("c"),
           "handedness of the feature triple (a, b, c) used by the orientation test (0 when not an orientation triple)")
+      .def_readonly("centricity", &PreparedShape::centricity, "#F normalized centricity (eq. 3.1)")
+      .def_readonly("trunk", &PreparedShape::trunk, "#F normalized trunk distance (eq. 3.2; NaN without a core)")
+      .def_readonly("part_share", &PreparedShape::part_share, "#F sub-skeleton length share")
+      .def_readonly("core_share", &PreparedShape::core_share, "core-path length / skeleton length")
+      .def_readonly("path_length", &PreparedShape::path_length, "#F×#F normalized skeleton path lengths (eq. 3.3)")
+      .def_readonly("path_radius", &PreparedShape::path_radius, "#F×#F normalized mean path radii (eq. 3.4)")
       .def_property_readonly("messages", [](const PreparedShape& s) { return s.messages; })
       .def_property_readonly("timings_ms", [](const PreparedShape& s) {
         py::dict d;

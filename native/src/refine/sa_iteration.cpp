@@ -71,20 +71,33 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
   for (int id : ranked)
     for (const auto& [p, q] : cands[id].matches) total[id] += v.votes(p, q);
   std::stable_sort(ranked.begin(), ranked.end(), [&](int x, int y) { return total[x] > total[y]; });
-  // Initial correspondence: greedy under the 1-1 rule until every source feature is covered.
+  // Initial correspondence: paths in rank order under the 1-1 rule until every source feature is
+  // covered. With partial matching that point is usually never reached (props, unmatched limbs),
+  // so a path joins only when it brings a new pair and does not lower the global score, and at
+  // most `max_iterations` paths are tried; otherwise the whole ranked list would be merged.
   Correspondence cur(m, n);
   std::vector<bool> in_use(cands.size(), false), failed(cands.size(), false);
-  size_t next = 0;
-  for (; next < ranked.size(); ++next) {
-    cur.add_path(cands[ranked[next]], ranked[next]);
-    in_use[ranked[next]] = true;
-    if (std::all_of(cur.q_of_p.begin(), cur.q_of_p.end(), [](int q) { return q >= 0; })) {
-      ++next;
-      break;
+  auto covered = [&](const Correspondence& c) {
+    return std::all_of(c.q_of_p.begin(), c.q_of_p.end(), [](int q) { return q >= 0; });
+  };
+  double g = 0.0;
+  int tried = 0;
+  for (size_t k = 0; k < ranked.size() && tried < o.max_iterations && !covered(cur); ++k) {
+    const int id = ranked[k];
+    Correspondence alt = cur;
+    alt.add_path(cands[id], id);
+    if (alt.pairs().size() == cur.pairs().size()) continue;  // nothing new under the 1-1 rule
+    ++tried;
+    const double g_alt = global_score(alt, vhat, v.median_icd, a, b, nullptr);
+    if (k == 0 || g_alt >= g) {
+      cur = alt;
+      g = g_alt;
+      in_use[id] = true;
     }
   }
-  double g = global_score(cur, vhat, v.median_icd, a, b, nullptr);
-  // Supplant / attempt.
+  r.initial_paths = static_cast<int>(std::count(in_use.begin(), in_use.end(), true));
+  // Supplant / attempt: the untried paths in rank order.
+  size_t next = 0;
   for (; r.iterations < o.max_iterations && next < ranked.size(); ++r.iterations) {
     // Path contributing least.
     std::vector<double> contrib(cands.size(), 0.0);

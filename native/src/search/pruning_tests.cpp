@@ -1,6 +1,7 @@
 #include "pruning_tests.h"
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 
 namespace symcorr::detail {
@@ -97,8 +98,6 @@ RowMatrixX3d normalized_embedding(const PreparedShape& S) {
   return X;
 }
 
-namespace {
-
 // Rotation distortion ||A − R||_F of the linear map A that takes the columns of X to those of Y
 // (least squares when there are more than 3 columns). `ok` is false when X cannot define a map:
 // sqrt(det(X Xᵀ)) (= |det X| for 3 columns) below 1e-3 × the longest column cubed, or, when
@@ -114,17 +113,23 @@ double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y,
   }
   // A = Y Xᵀ (X Xᵀ)⁻¹; with 3 columns this is Y X⁻¹.
   const Eigen::Matrix3d A = (Y * X.transpose()) * XXt.inverse();
-  const Eigen::JacobiSVD<Eigen::Matrix3d> svd(A, Eigen::ComputeFullU | Eigen::ComputeFullV);
-  // Polar decomposition A = R S: R = U Vᵀ is the closest orthogonal matrix. The thesis
-  // multiplies R by −1 when det R = −1 to ignore global flips; in 3-D −R is not the
-  // reflection, so we keep R itself (rotation or reflection): the MDS frames are only
-  // defined up to a reflection, and left/right is decided by the orientation test.
-  const Eigen::Matrix3d R = svd.matrixU() * svd.matrixV().transpose();
+  // Polar decomposition A = R S: R = U Vᵀ (from A = U Σ Vᵀ) is the closest orthogonal matrix. The
+  // thesis multiplies R by −1 when det R = −1 to ignore global flips; in 3-D −R is not the
+  // reflection, so we keep R itself (rotation or reflection): the MDS frames are only defined up
+  // to a reflection, and left/right is decided by the orientation test. Then
+  // A − R = U (Σ − I) Vᵀ, so ||A − R||_F = sqrt(Σ_i (σ_i − 1)²): only the singular values are
+  // needed, the square roots of the eigenvalues of AᵀA (closed form for 3×3; this test runs at
+  // every tree node, and the full SVD was most of the search time).
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(A.transpose() * A, Eigen::EigenvaluesOnly);
+  double sum = 0.0;
+  for (int i = 0; i < 3; ++i) {
+    const double sigma = std::sqrt(std::max(0.0, eig.eigenvalues()(i)));
+    sum += (sigma - 1.0) * (sigma - 1.0);
+  }
   ok = true;
-  return (A - R).norm();
+  return std::sqrt(sum);
 }
-
-}  // namespace
 
 bool test_spatial(const SearchContext& c, int p, int q) {
   const int np = c.P.features[p].node, nq = c.Q.features[q].node;

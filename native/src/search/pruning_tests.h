@@ -3,6 +3,7 @@
 // Each test looks at the new pair (p, q) against the current partial
 // correspondence and returns false to cut the branch.
 #include <utility>
+#include <Eigen/Core>
 #include <vector>
 
 #include "symcorr/search/correspondence_search.h"
@@ -32,6 +33,11 @@ bool test_topology(const SearchContext& c, int p, int q);
 bool test_symmetry(const SearchContext& c, int p, int q);
 bool test_spatial(const SearchContext& c, int p, int q);
 bool test_orientation(const SearchContext& c, int p, int q);
+
+/// Rotation distortion ||A − R||_F of the linear map A taking the columns of X to those of Y (least
+/// squares beyond 3 columns), R its polar (closest orthogonal) factor. `ok` is false when X cannot
+/// define a map (nearly singular, or smallest/largest singular value below `min_condition` > 0).
+double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, double min_condition, bool& ok);
 
 /// MDS positions with each part scaled to unit RMS distance from its centroid.
 RowMatrixX3d normalized_embedding(const PreparedShape& S);

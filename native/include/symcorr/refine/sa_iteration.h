@@ -6,7 +6,10 @@
 /// Tree paths (voting candidates) are ranked by their total correspondence
 /// score Σ V(p, q). The initial correspondence adds paths greedily in that
 /// order under the 1-1 rule (a path's pairs that conflict with the current
-/// correspondence are skipped). Then, until `max_iterations`: *supplant* the
+/// correspondence are skipped) until every source feature is covered; since
+/// a partial correspondence rarely covers them all, a path joins only when it
+/// brings a new pair and does not lower G (below), and at most
+/// `max_iterations` paths are tried. Then, until `max_iterations`: *supplant* the
 /// path that contributes least (sum of normalized votes of the pairs it
 /// brought), *attempt* the next untried path in rank order in its place; keep
 /// the change when the global score rises, else mark the path failed.
@@ -41,6 +44,7 @@ struct SAResult {
   double icd = 0.0;                          ///< normalized ICD of the result
   int iterations = 0;                        ///< supplant/attempt rounds done
   int accepted = 0;                          ///< attempts that improved G
+  int initial_paths = 0;                     ///< paths in the initial correspondence
 };
 
 /// \brief SA iteration over the voted candidates (thesis mode).
