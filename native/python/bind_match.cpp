@@ -239,6 +239,7 @@ void bind_match(py::module_& m) {
         MatchOptions o = options_from(mode, true, orientation, true, true, 300000, disable);
         apply_tolerances(o, tolerances);
         o.search.mode = o.mode;
+        o.search.min_leaf_ratio = o.voting.min_length_ratio;  // as match_prepared
         SearchResult sr;
         {
           py::gil_scoped_release release;

@@ -24,6 +24,7 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
   if (!P.oriented || !Q.oriented) r.messages.push_back("orientation test skipped: a surface is not consistently oriented");
   SearchOptions so = o.search;
   so.mode = o.mode;
+  so.min_leaf_ratio = o.voting.min_length_ratio;  // leaves that could not vote are not kept
   {
     ScopedStageTimer t(r.timings, "search");
     report_progress(o.progress, "search", 0.0);

@@ -55,7 +55,19 @@ struct Searcher {
     ctx.match_of_q.assign(Q.n_features(), -1);
     ctx.emb_p = detail::normalized_embedding(P);
     ctx.emb_q = detail::normalized_embedding(Q);
+    ctx.path_length_p_t = P.path_length.transpose();
+    ctx.path_length_q_t = Q.path_length.transpose();
+    ctx.path_radius_p_t = P.path_radius.transpose();
+    ctx.path_radius_q_t = Q.path_radius.transpose();
+    // The tests that look at (p, q) alone are evaluated once per pair, not at every tree node.
+    n_q = Q.n_features();
+    static_failure.assign(static_cast<size_t>(P.n_features()) * n_q, -1);
+    for (int p = 0; p < P.n_features(); ++p)
+      for (int q = 0; q < n_q; ++q) static_failure[static_cast<size_t>(p) * n_q + q] = first_static_failure(p, q);
   }
+
+  int n_q = 0;
+  std::vector<signed char> static_failure;  // #F_P × #F_Q first failing pair-local test, or -1
 
   bool enabled(PruneTest t) const { return ctx.opt.enabled[static_cast<int>(t)]; }
 
@@ -65,14 +77,24 @@ struct Searcher {
     return t < 0;
   }
 
-  // The first pruning test that rejects (p, q) as the next pair, or -1.
-  int first_failure(int p, int q) const {
+  // The first of the pair-local tests (kind, centricity, trunk distance) that rejects (p, q), or -1.
+  int first_static_failure(int p, int q) const {
     using T = PruneTest;
     const bool thesis = ctx.opt.mode == MatchMode::Thesis;
     auto fail = [](T t) { return static_cast<int>(t); };
     if (ctx.opt.match_kinds && enabled(T::Kind) && !detail::test_kind(ctx, p, q)) return fail(T::Kind);
     if (enabled(T::Centricity) && !detail::test_centricity(ctx, p, q)) return fail(T::Centricity);
     if (thesis && enabled(T::TrunkDistance) && !detail::test_trunk_distance(ctx, p, q)) return fail(T::TrunkDistance);
+    return -1;
+  }
+
+  // The first pruning test that rejects (p, q) as the next pair, or -1 (tests in PruneTest order).
+  int first_failure(int p, int q) const {
+    using T = PruneTest;
+    const bool thesis = ctx.opt.mode == MatchMode::Thesis;
+    auto fail = [](T t) { return static_cast<int>(t); };
+    const int local = static_failure[static_cast<size_t>(p) * n_q + q];
+    if (local >= 0) return local;
     if (enabled(T::PathLength) && !detail::test_path_length(ctx, p, q)) return fail(T::PathLength);
     if (enabled(T::PathRadius) && !detail::test_path_radius(ctx, p, q)) return fail(T::PathRadius);
     if (enabled(T::Topology) && !detail::test_topology(ctx, p, q)) return fail(T::Topology);
@@ -87,8 +109,13 @@ struct Searcher {
     const int k = static_cast<int>(ctx.matched.size());
     if (k < ctx.opt.min_matches) return;
     best = std::max(best, k);
-    Candidate c{ctx.matched, icd_normalized(*ctx.P.ic, *ctx.Q.ic, ctx.matched)};
-    if (static_cast<int>(store.size()) < ctx.opt.max_candidates) {
+    if (k < ctx.opt.min_leaf_ratio * best) return;  // too short to ever vote: skip its ICD
+    const bool full = static_cast<int>(store.size()) >= ctx.opt.max_candidates;
+    // Once the store is full only a leaf below the worst kept ICD gets in: stop summing above it.
+    const double icd = full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, ctx.matched, heap.top().first)
+                                             : icd_normalized(*ctx.P.ic, *ctx.Q.ic, ctx.matched);
+    Candidate c{ctx.matched, icd};
+    if (!full) {
       heap.push({c.icd, static_cast<int>(store.size())});
       store.push_back(std::move(c));
     } else if (!heap.empty() && c.icd < heap.top().first) {

@@ -6,10 +6,6 @@
 
 namespace symcorr::detail {
 
-double relative_difference(double a, double b) {
-  const double m = 0.5 * (std::abs(a) + std::abs(b));
-  return m > 0 ? std::abs(a - b) / m : 0.0;
-}
 
 bool test_kind(const SearchContext& c, int p, int q) {
   const bool kinds = c.P.features[p].kind == c.Q.features[q].kind ||
@@ -37,23 +33,31 @@ bool test_trunk_distance(const SearchContext& c, int p, int q) {
   return relative_difference(a, b) <= c.opt.trunk_tolerance;
 }
 
-bool test_path_length(const SearchContext& c, int p, int q) {
+namespace {
+
+// Whether the relative difference of M_P(p, pj) and M_Q(q, qj) stays within `tol` for every
+// matched (pj, qj), pairs with a non-finite value on either side skipped (a path across a weak
+// connecter). Takes the transposes, so that row p of M is the contiguous column p.
+bool paths_agree(const Eigen::MatrixXd& MP_t, const Eigen::MatrixXd& MQ_t, const SearchContext& c, int p, int q,
+                 double tol) {
+  const double* a_col = MP_t.data() + static_cast<Eigen::Index>(p) * MP_t.rows();
+  const double* b_col = MQ_t.data() + static_cast<Eigen::Index>(q) * MQ_t.rows();
   for (const auto& [pj, qj] : c.matched) {
-    const double a = c.P.path_length(p, pj), b = c.Q.path_length(q, qj);
-    if (std::isfinite(a) != std::isfinite(b)) continue;  // across a weak connecter on one side only
-    if (!std::isfinite(a)) continue;
-    if (relative_difference(a, b) > c.opt.path_length_tolerance) return false;
+    const double a = a_col[pj], b = b_col[qj];
+    if (!std::isfinite(a) || !std::isfinite(b)) continue;
+    if (relative_difference(a, b) > tol) return false;
   }
   return true;
 }
 
+}  // namespace
+
+bool test_path_length(const SearchContext& c, int p, int q) {
+  return paths_agree(c.path_length_p_t, c.path_length_q_t, c, p, q, c.opt.path_length_tolerance);
+}
+
 bool test_path_radius(const SearchContext& c, int p, int q) {
-  for (const auto& [pj, qj] : c.matched) {
-    const double a = c.P.path_radius(p, pj), b = c.Q.path_radius(q, qj);
-    if (!std::isfinite(a) || !std::isfinite(b)) continue;
-    if (relative_difference(a, b) > c.opt.path_radius_tolerance) return false;
-  }
-  return true;
+  return paths_agree(c.path_radius_p_t, c.path_radius_q_t, c, p, q, c.opt.path_radius_tolerance);
 }
 
 bool test_topology(const SearchContext& c, int p, int q) {
@@ -98,28 +102,47 @@ RowMatrixX3d normalized_embedding(const PreparedShape& S) {
   return X;
 }
 
-// Rotation distortion ||A − R||_F of the linear map A that takes the columns of X to those of Y
-// (least squares when there are more than 3 columns). `ok` is false when X cannot define a map:
+// The linear map A = Y Xᵀ (X Xᵀ)⁻¹ taking the columns of X to those of Y (least squares when there
+// are more than 3 columns; with 3 it is Y X⁻¹). `ok` is false when X cannot define a map:
 // sqrt(det(X Xᵀ)) (= |det X| for 3 columns) below 1e-3 × the longest column cubed, or, when
 // `min_condition` > 0, the smallest singular value of X below `min_condition` × the largest.
-double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, double min_condition, bool& ok) {
+Eigen::Matrix3d spatial_map(const Eigen::Ref<const Eigen::Matrix3Xd>& X, const Eigen::Ref<const Eigen::Matrix3Xd>& Y,
+                            double min_condition, bool& ok) {
   ok = false;
   const Eigen::Matrix3d XXt = X * X.transpose();
   const double scale = X.colwise().norm().maxCoeff();
-  if (!(scale > 0) || std::sqrt(std::max(0.0, XXt.determinant())) < 1e-3 * scale * scale * scale) return 0.0;
+  if (!(scale > 0) || std::sqrt(std::max(0.0, XXt.determinant())) < 1e-3 * scale * scale * scale)
+    return Eigen::Matrix3d::Zero();
   if (min_condition > 0) {
     const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3Xd>(X).singularValues();
-    if (sv(2) < min_condition * sv(0)) return 0.0;
+    if (sv(2) < min_condition * sv(0)) return Eigen::Matrix3d::Zero();
   }
-  // A = Y Xᵀ (X Xᵀ)⁻¹; with 3 columns this is Y X⁻¹.
-  const Eigen::Matrix3d A = (Y * X.transpose()) * XXt.inverse();
-  // Polar decomposition A = R S: R = U Vᵀ (from A = U Σ Vᵀ) is the closest orthogonal matrix. The
-  // thesis multiplies R by −1 when det R = −1 to ignore global flips; in 3-D −R is not the
-  // reflection, so we keep R itself (rotation or reflection): the MDS frames are only defined up
-  // to a reflection, and left/right is decided by the orientation test. Then
-  // A − R = U (Σ − I) Vᵀ, so ||A − R||_F = sqrt(Σ_i (σ_i − 1)²): only the singular values are
-  // needed, the square roots of the eigenvalues of AᵀA (closed form for 3×3; this test runs at
-  // every tree node, and the full SVD was most of the search time).
+  ok = true;
+  return (Y * X.transpose()) * XXt.inverse();
+}
+
+// spatial_map for exactly 3 columns, with fixed-size matrices (same decisions and map).
+Eigen::Matrix3d spatial_map3(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, double min_condition, bool& ok) {
+  ok = false;
+  const double scale = X.colwise().norm().maxCoeff();
+  // sqrt(det(X Xᵀ)) = |det X| for a square X.
+  const double det = X.determinant();
+  if (!(scale > 0) || std::abs(det) < 1e-3 * scale * scale * scale) return Eigen::Matrix3d::Zero();
+  if (min_condition > 0) {
+    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(X).singularValues();
+    if (sv(2) < min_condition * sv(0)) return Eigen::Matrix3d::Zero();
+  }
+  ok = true;
+  return Y * X.inverse();
+}
+
+// ||A − R||_F with R = U Vᵀ (from A = U Σ Vᵀ) the polar factor, the closest orthogonal matrix. The
+// thesis multiplies R by −1 when det R = −1 to ignore global flips; in 3-D −R is not the reflection,
+// so we keep R itself (rotation or reflection): the MDS frames are only defined up to a reflection,
+// and left/right is decided by the orientation test. A − R = U (Σ − I) Vᵀ, so
+// ||A − R||_F = sqrt(Σ_i (σ_i − 1)²): only the singular values are needed, the square roots of the
+// eigenvalues of AᵀA (closed form for 3×3).
+double polar_distortion(const Eigen::Matrix3d& A) {
   Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
   eig.computeDirect(A.transpose() * A, Eigen::EigenvaluesOnly);
   double sum = 0.0;
@@ -127,14 +150,32 @@ double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y,
     const double sigma = std::sqrt(std::max(0.0, eig.eigenvalues()(i)));
     sum += (sigma - 1.0) * (sigma - 1.0);
   }
-  ok = true;
   return std::sqrt(sum);
+}
+
+// Whether ||A − R||_F <= tol. With a = ||A||_F, ||A − R||² = a² − 2 Σσ_i + 3 and a <= Σσ_i <= √3 a,
+// so (a − √3)² <= ||A − R||² <= (a − 1)² + 2: most maps are decided without the eigenvalues (this
+// test runs at every node of the search tree).
+bool polar_distortion_at_most(const Eigen::Matrix3d& A, double tol) {
+  const double a = A.norm(), t2 = tol * tol;
+  if ((a - std::sqrt(3.0)) * (a - std::sqrt(3.0)) > t2) return false;
+  if ((a - 1.0) * (a - 1.0) + 2.0 <= t2) return true;
+  return polar_distortion(A) <= tol;
+}
+
+double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, double min_condition, bool& ok) {
+  const Eigen::Matrix3d A = spatial_map(X, Y, min_condition, ok);
+  return ok ? polar_distortion(A) : 0.0;
 }
 
 bool test_spatial(const SearchContext& c, int p, int q) {
   const int np = c.P.features[p].node, nq = c.Q.features[q].node;
   const int part_p = c.P.embedding.part[np], part_q = c.Q.embedding.part[nq];
-  std::vector<std::pair<int, int>> refs;  // feature pairs giving the reference vectors
+  // Reference feature pairs, in order: the symmetric partners and the core nodes (thesis mode),
+  // then the matches from the latest back; each used once, in the same MDS part on both sides, at
+  // most `spatial_references` of them.
+  std::pair<int, int> hyp[2];
+  int n_hyp = 0;
   if (c.opt.mode == MatchMode::Thesis) {
     // The partner and core vectors are hypotheses (p's partner corresponds to q's partner); with
     // `spatial_consistent_references` a hypothesis the partial correspondence already contradicts
@@ -144,33 +185,63 @@ bool test_spatial(const SearchContext& c, int p, int q) {
       return c.match_of_p[a] == b || (c.match_of_p[a] < 0 && c.match_of_q[b] < 0);
     };
     const int ps = c.P.partner[p], qs = c.Q.partner[q];
-    if (ps >= 0 && qs >= 0 && usable(ps, qs)) refs.push_back({ps, qs});
+    if (ps >= 0 && qs >= 0 && usable(ps, qs)) hyp[n_hyp++] = {ps, qs};
     const int pc = c.P.core_feature[p], qc = c.Q.core_feature[q];
-    if (pc >= 0 && qc >= 0 && pc != p && qc != q && usable(pc, qc)) refs.push_back({pc, qc});
+    if (pc >= 0 && qc >= 0 && pc != p && qc != q && usable(pc, qc)) hyp[n_hyp++] = {pc, qc};
   }
-  for (auto it = c.matched.rbegin(); it != c.matched.rend(); ++it) refs.push_back(*it);
-  // References in the same MDS part on both sides, each pair once, at most spatial_references.
+  const int n_refs = n_hyp + static_cast<int>(c.matched.size());
   const int limit = c.opt.spatial_references > 0 ? std::max(3, c.opt.spatial_references) : 1 << 30;
-  Eigen::Matrix3Xd X(3, std::min<int>(limit, static_cast<int>(refs.size()))), Y(3, X.cols());
+  const int max_cols = std::min(limit, n_refs);
+  // Up to 16 columns live on the stack (the default uses 3).
+  using SmallCols = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 16>;
+  SmallCols Xs, Ys;
+  Eigen::Matrix3Xd Xd, Yd;
+  const bool small = max_cols <= 16;
+  if (small) {
+    Xs.resize(3, max_cols);
+    Ys.resize(3, max_cols);
+  } else {
+    Xd.resize(3, max_cols);
+    Yd.resize(3, max_cols);
+  }
   int cols = 0;
-  for (size_t i = 0; i < refs.size() && cols < X.cols(); ++i) {
-    const auto [a, b] = refs[i];
+  for (int i = 0; i < n_refs && cols < max_cols; ++i) {
+    const std::pair<int, int> r = i < n_hyp ? hyp[i] : c.matched[c.matched.size() - 1 - (i - n_hyp)];
+    const auto [a, b] = r;
     const int na = c.P.features[a].node, nb = c.Q.features[b].node;
     if (c.P.embedding.part[na] != part_p || c.Q.embedding.part[nb] != part_q || a == p || b == q) continue;
+    // Matches are distinct; only a hypothesis can repeat an earlier reference.
     bool seen = false;
-    for (size_t j = 0; j < i && !seen; ++j) seen = refs[j] == refs[i];
+    for (int j = 0; j < std::min(i, n_hyp) && !seen; ++j) seen = hyp[j] == r;
     if (seen) continue;
-    X.col(cols) = (c.emb_p.row(na) - c.emb_p.row(np)).transpose();
-    Y.col(cols) = (c.emb_q.row(nb) - c.emb_q.row(nq)).transpose();
+    const Eigen::Vector3d x = (c.emb_p.row(na) - c.emb_p.row(np)).transpose();
+    const Eigen::Vector3d y = (c.emb_q.row(nb) - c.emb_q.row(nq)).transpose();
+    if (small) {
+      Xs.col(cols) = x;
+      Ys.col(cols) = y;
+    } else {
+      Xd.col(cols) = x;
+      Yd.col(cols) = y;
+    }
     ++cols;
   }
   if (cols < 3) return true;  // not enough structure yet
-  const Eigen::Matrix3Xd Xs = X.leftCols(cols), Ys = Y.leftCols(cols);
   bool ok1 = false, ok2 = false;
-  const double rd_pq = rotation_distortion(Xs, Ys, c.opt.spatial_min_condition, ok1);
-  const double rd_qp = rotation_distortion(Ys, Xs, c.opt.spatial_min_condition, ok2);
+  Eigen::Matrix3d A_pq, A_qp;
+  if (cols == 3) {  // the thesis's case (the default): fixed-size A = Y X⁻¹
+    const Eigen::Matrix3d X3 = Xs.leftCols<3>(), Y3 = Ys.leftCols<3>();
+    A_pq = spatial_map3(X3, Y3, c.opt.spatial_min_condition, ok1);
+    A_qp = spatial_map3(Y3, X3, c.opt.spatial_min_condition, ok2);
+  } else if (small) {
+    A_pq = spatial_map(Xs.leftCols(cols), Ys.leftCols(cols), c.opt.spatial_min_condition, ok1);
+    A_qp = spatial_map(Ys.leftCols(cols), Xs.leftCols(cols), c.opt.spatial_min_condition, ok2);
+  } else {
+    A_pq = spatial_map(Xd.leftCols(cols), Yd.leftCols(cols), c.opt.spatial_min_condition, ok1);
+    A_qp = spatial_map(Yd.leftCols(cols), Xd.leftCols(cols), c.opt.spatial_min_condition, ok2);
+  }
   if (!ok1 || !ok2) return true;
-  return std::max(rd_pq, rd_qp) <= c.opt.rotation_distortion_tolerance;
+  const double tol = c.opt.rotation_distortion_tolerance;
+  return polar_distortion_at_most(A_pq, tol) && polar_distortion_at_most(A_qp, tol);
 }
 
 bool test_orientation(const SearchContext& c, int p, int q) {

@@ -2,8 +2,9 @@
 // Private: the pruning tests of the correspondence search (thesis 3.4.1).
 // Each test looks at the new pair (p, q) against the current partial
 // correspondence and returns false to cut the branch.
+#include <cmath>
 #include <utility>
-#include <Eigen/Core>
+#include <Eigen/Dense>
 #include <vector>
 
 #include "symcorr/search/correspondence_search.h"
@@ -19,10 +20,15 @@ struct SearchContext {
   std::vector<int> match_of_q;   // #F_Q source feature or -1
   std::vector<std::pair<int, int>> matched;  // in assignment order
   RowMatrixX3d emb_p, emb_q;     // MDS positions scaled per part to unit RMS radius
+  // Transposes of P/Q.path_length and path_radius: row p of each is then contiguous.
+  Eigen::MatrixXd path_length_p_t, path_length_q_t, path_radius_p_t, path_radius_q_t;
 };
 
 /// Relative difference |a − b| / mean(a, b) (0 when both are 0).
-double relative_difference(double a, double b);
+inline double relative_difference(double a, double b) {
+  const double m = 0.5 * (std::abs(a) + std::abs(b));
+  return m > 0 ? std::abs(a - b) / m : 0.0;
+}
 
 bool test_kind(const SearchContext& c, int p, int q);
 bool test_centricity(const SearchContext& c, int p, int q);
@@ -38,6 +44,10 @@ bool test_orientation(const SearchContext& c, int p, int q);
 /// squares beyond 3 columns), R its polar (closest orthogonal) factor. `ok` is false when X cannot
 /// define a map (nearly singular, or smallest/largest singular value below `min_condition` > 0).
 double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, double min_condition, bool& ok);
+
+/// Whether ||A − R||_F <= tol for a 3×3 map A (R its polar factor), decided from ||A||_F alone when
+/// the bounds (||A|| − √3)² <= ||A − R||² <= (||A|| − 1)² + 2 allow.
+bool polar_distortion_at_most(const Eigen::Matrix3d& A, double tol);
 
 /// MDS positions with each part scaled to unit RMS distance from its centroid.
 RowMatrixX3d normalized_embedding(const PreparedShape& S);

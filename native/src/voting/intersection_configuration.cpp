@@ -539,9 +539,11 @@ void build_pairs(const std::pair<int, int>* mt, int n, bool degenerate, PairList
 
 }  // namespace
 
-double intersection_configuration_distance(const IntersectionConfiguration& source,
-                                           const IntersectionConfiguration& target,
-                                           const std::vector<std::pair<int, int>>& matches) {
+namespace {
+
+// The ICD sum; returns early (a partial sum > raw_bound) once the partial sum exceeds raw_bound.
+double icd_sum(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
+               const std::vector<std::pair<int, int>>& matches, double raw_bound) {
   check_compatible(source, target);
   for (const auto& mt : matches) check_match(source, target, mt);
   const std::size_t n = matches.size();
@@ -573,17 +575,40 @@ double intersection_configuration_distance(const IntersectionConfiguration& sour
   for (int u = 0; u < L.n; ++u) {
     const double row = distinct ? row_sum_sorted(S, T, L, u) : row_sum(S, T, L, u);
     total += L.f[u] * (2.0 * row + L.f[u] * term(S, T, L, u, u));
+    if (total > raw_bound) return total;
   }
   return total;
+}
+
+double quadruple_count(const IntersectionConfiguration& source, std::size_t size) {
+  const double n = static_cast<double>(size);
+  const double per_side = source.options().include_degenerate ? n * n : n * (n - 1.0);
+  return per_side * per_side;
+}
+
+}  // namespace
+
+double intersection_configuration_distance(const IntersectionConfiguration& source,
+                                           const IntersectionConfiguration& target,
+                                           const std::vector<std::pair<int, int>>& matches) {
+  return icd_sum(source, target, matches, std::numeric_limits<double>::infinity());
 }
 
 double icd_normalized(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
                       const std::vector<std::pair<int, int>>& matches) {
   const double icd = intersection_configuration_distance(source, target, matches);
-  const double n = static_cast<double>(matches.size());
-  const double per_side = source.options().include_degenerate ? n * n : n * (n - 1.0);
-  const double terms = per_side * per_side;
+  const double terms = quadruple_count(source, matches.size());
   return terms > 0.0 ? icd / terms : 0.0;
+}
+
+double icd_normalized_below(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
+                            const std::vector<std::pair<int, int>>& matches, double bound) {
+  const double terms = quadruple_count(source, matches.size());
+  if (!(terms > 0.0)) {
+    icd_sum(source, target, matches, 0.0);  // the same input checks
+    return 0.0;
+  }
+  return icd_sum(source, target, matches, bound * terms) / terms;
 }
 
 double icd_increment(const IntersectionConfiguration& source, const IntersectionConfiguration& target,

@@ -65,3 +65,23 @@ TEST(RotationDistortionTest, scaling_is_measured_and_degenerate_frames_refused) 
   rotation_distortion(flat, X, 0.0, ok);
   EXPECT_FALSE(ok);
 }
+
+TEST(RotationDistortionTest, bounded_decision_agrees_with_the_value) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> scale(0.1, 3.0);
+  int decided = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    Eigen::Matrix3Xd X = random_columns(rng, 3), Y = random_columns(rng, 3);
+    Y *= scale(rng);
+    bool ok = false;
+    const double rd = rotation_distortion(X, Y, 0.0, ok);
+    if (!ok) continue;
+    const Eigen::Matrix3d A = Y * X.inverse();
+    for (double tol : {0.5, 1.5, 2.5, 4.0}) {
+      if (std::abs(rd - tol) < 1e-9) continue;
+      EXPECT_EQ(symcorr::detail::polar_distortion_at_most(A, tol), rd <= tol) << "trial " << trial << " tol " << tol;
+      ++decided;
+    }
+  }
+  EXPECT_GT(decided, 4000);
+}

@@ -348,6 +348,20 @@ TEST(IntersectionConfigurationTest, subsampled_table_agrees_with_dense_reference
   }
 }
 
+TEST(IntersectionConfigurationTest, bounded_icd_is_exact_below_the_bound_and_above_it_otherwise) {
+  const Shape& a = rest();
+  const Shape& b = posed();
+  const IntersectionConfiguration ia(a.mesh, a.D), ib(b.mesh, b.D);
+  const Matches mt = {{kHead, kHead}, {kHandR, kHandL}, {kFootL, kFootR}, {kChest, kChest}, {kKneeR, kKneeR}};
+  const double exact = icd_normalized(ia, ib, mt);
+  ASSERT_GT(exact, 0.0);
+  EXPECT_EQ(icd_normalized_below(ia, ib, mt, kInf), exact);
+  EXPECT_EQ(icd_normalized_below(ia, ib, mt, 2.0 * exact), exact);
+  for (double f : {0.0, 0.1, 0.5, 0.99}) EXPECT_GT(icd_normalized_below(ia, ib, mt, f * exact), f * exact) << f;
+  EXPECT_EQ(icd_normalized_below(ia, ib, {}, 0.0), 0.0);
+  EXPECT_THROW(icd_normalized_below(ia, ib, {{kNumLabels + 5, 0}}, 1.0), InvalidInputError);
+}
+
 TEST(IntersectionConfigurationTest, icd_is_the_ordered_quadruple_sum_and_increment_is_its_difference) {
   const Shape& a = rest();
   const Shape& b = posed();

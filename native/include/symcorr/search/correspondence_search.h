@@ -90,6 +90,10 @@ struct SearchOptions {
   int max_candidates = 4000;                 ///< keep at most this many leaves (lowest ICD first)
   int null_slack = 1;                        ///< branch and bound slack (matches below the best so far)
   int min_matches = 2;                       ///< leaves with fewer matches are dropped
+  /// Leaves with fewer matches than this × the longest leaf found so far are dropped before their ICD
+  /// is computed: they cannot vote (`VotingOptions::min_length_ratio`; `match_prepared` uses that
+  /// value) and would only take places among the `max_candidates` kept. Default 0.7.
+  double min_leaf_ratio = 0.7;
 };
 
 /// A candidate correspondence (a root-to-leaf path).

@@ -198,6 +198,13 @@ double intersection_configuration_distance(const IntersectionConfiguration& sour
 double icd_normalized(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
                       const std::vector<std::pair<int, int>>& matches);
 
+/// \brief `icd_normalized`, stopping as soon as the partial sum (a lower bound: every term is
+/// ≥ 0) exceeds `bound`: then some value > `bound` is returned, otherwise the exact value. For
+/// keeping the lowest-ICD leaves of a search without computing the others in full.
+/// \throw InvalidInputError as `intersection_configuration_distance`.
+double icd_normalized_below(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
+                            const std::vector<std::pair<int, int>>& matches, double bound);
+
 /// \brief ICD(matches_so_far ∪ {new_match}) − ICD(matches_so_far): the terms that involve the
 /// new match (≥ 0), in ~n³/2 look-ups instead of ~n⁴/8 (measured ~1 µs for 10 previous
 /// matches, 13–30 µs for 19). For a depth-first search. No heap allocation for n ≤ 63.
