@@ -143,6 +143,10 @@ void bind_match(py::module_& m) {
           },
           py::arg("a"), py::arg("b"), py::arg("c"),
           "handedness of the feature triple (a, b, c) used by the orientation test (0 when not an orientation triple)")
+      .def_property_readonly("embedding_positions", [](const PreparedShape& s) { return s.embedding.positions; },
+                             "#N x 3 least-squares MDS positions of the skeleton nodes (per sub-skeleton)")
+      .def_property_readonly("embedding_part", [](const PreparedShape& s) { return s.embedding.part; },
+                             "#N MDS part (sub-skeleton) of each skeleton node")
       .def_readonly("centricity", &PreparedShape::centricity, "#F normalized centricity (eq. 3.1)")
       .def_readonly("trunk", &PreparedShape::trunk, "#F normalized trunk distance (eq. 3.2; NaN without a core)")
       .def_readonly("part_share", &PreparedShape::part_share, "#F sub-skeleton length share")

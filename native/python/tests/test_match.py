@@ -97,3 +97,21 @@ def test_candidates_are_sorted_and_contain_the_identity(symcorr, demo):
     assert A.handedness(a, b, c) == -A.handedness(b, a, c)
     with pytest.raises(symcorr.Error):
         A.handedness(0, 0, A.n_features)
+
+
+def test_prepared_shape_exposes_the_search_measures(symcorr, demo):
+    A = symcorr.prepare(str(demo / "humanoid.obj"))
+    F = A.n_features
+    L, R = np.asarray(A.path_length), np.asarray(A.path_radius)
+    assert L.shape == R.shape == (F, F)
+    assert np.allclose(np.diag(L), 0.0) and np.allclose(L, L.T)  # one sub-skeleton: finite, symmetric
+    assert np.all(L[~np.eye(F, dtype=bool)] > 0) and np.all(R > 0)
+    C, T = np.asarray(A.centricity), np.asarray(A.trunk)
+    assert C.shape == T.shape == (F,) and np.all((C > 0) & (C <= 1 + 1e-12))
+    core_features = [f for f, n in enumerate(A.feature_nodes) if n in A.core_nodes]
+    assert core_features and np.all(T[core_features] == 0.0)  # core nodes lie on the trunk
+    assert np.all(T[[f for f in range(F) if f not in core_features]] > 0)
+    assert 0 < A.core_share < 1 and np.allclose(A.part_share, 1.0)
+    X, part = np.asarray(A.embedding_positions), np.asarray(A.embedding_part)
+    assert X.shape == (A.skeleton.n_nodes, 3) and part.shape == (A.skeleton.n_nodes,) and np.all(part == 0)
+    assert np.isfinite(X).all() and np.ptp(X, axis=0).min() > 0  # a 3-D spread, not a line
