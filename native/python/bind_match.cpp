@@ -84,6 +84,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
     else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;
     else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
+    else if (key == "ic_junction_rings") o.ic_junction_rings = x != 0;
     else throw InvalidInputError("unknown prepare option '" + key + "'");
   }
 }

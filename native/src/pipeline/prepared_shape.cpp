@@ -291,10 +291,23 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   std::vector<int> sources(F);
   for (int f = 0; f < F; ++f) sources[f] = S.features[f].surface_vertex;
   const Eigen::MatrixXd D = heat.distances(sources);
+  // The IC table's distances: a junction's column measures from its ring of mapped vertices.
+  Eigen::MatrixXd D_ic = D;
+  if (opt.ic_junction_rings && static_cast<int>(S.skeleton.vertex_node.size()) == mesh.n_vertices()) {
+    std::vector<std::vector<int>> ring(N);
+    for (int v = 0; v < mesh.n_vertices(); ++v) {
+      const int node = S.skeleton.vertex_node[v];
+      if (node >= 0 && node < N) ring[node].push_back(v);
+    }
+    for (int f = 0; f < F; ++f) {
+      const std::vector<int>& r = ring[S.features[f].node];
+      if (S.features[f].kind != NodeKind::End && !r.empty()) D_ic.col(f) = heat.distance(r);
+    }
+  }
   t_geo.stop();
   {
     ScopedStageTimer t(S.timings, "ic_table");
-    S.ic = std::make_shared<IntersectionConfiguration>(mesh, D, opt.ic);
+    S.ic = std::make_shared<IntersectionConfiguration>(mesh, D_ic, opt.ic);
   }
   report_progress(opt.progress, "prepare", 0.9);
   {

@@ -46,6 +46,11 @@ struct PrepareOptions {
   DiagnosisOptions diagnosis;          ///< diagnosis switches
   SkeletonEmbeddingOptions embedding;  ///< MDS options (the thesis uses 20 SMACOF iterations; default 100)
   ICOptions ic;                        ///< fuzzy-geodesic table options
+  /// Fuzzy geodesics of a junction feature start from its *ring* (the surface vertices the skeleton
+  /// maps to the junction node: the body's cross-section there) instead of its single closest
+  /// vertex, which lies on the belly of one shape and the back of the other; ends keep their tip.
+  /// Default on (see docs/engine.md §7 for the measurement).
+  bool ic_junction_rings = true;
   /// Trunk distance (eq. 3.2) normalization: true (default) divides by the largest trunk distance
   /// among the features of the same core path that have a symmetric partner (the paired limbs,
   /// which both shapes share), falling back to the largest of all when none has a partner; false
