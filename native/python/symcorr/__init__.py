@@ -52,7 +52,7 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     ``progress(stage, fraction)`` is called as the stages advance (skeleton stages, then "prepare").
     ``options`` overrides numeric preparation options by name: orientation_centre_width,
     min_scoping_core_share, unity_length_tolerance, trunk_by_paired, orientation_paired_junctions,
-    ic_sigma_ratio (see PrepareOptions in prepared_shape.h).
+    ic_sigma_ratio, ic_junction_rings (see PrepareOptions in prepared_shape.h).
     """
     if isinstance(mesh, str):
         name = name or mesh
@@ -69,7 +69,8 @@ def match(source, target, mode="thesis", partial=True, orientation=True, max_tre
     ``matches`` also comes as numpy arrays under ``match_pairs`` (#M×2 feature ids) and
     ``match_scores``. ``tolerances`` overrides numeric options by name: centricity,
     trunk_distance, path_length, path_radius, rotation_distortion, orientation_confidence,
-    part_share, null_slack, max_candidates, min_length_ratio, min_vote_share, sa_iterations.
+    part_share, null_slack, max_candidates, min_length_ratio, min_vote_share, sa_iterations, icd_ends_only
+    (see SearchOptions in correspondence_search.h; unknown names raise).
     """
     if not isinstance(source, PreparedShape):
         source = prepare(source, mode=mode)

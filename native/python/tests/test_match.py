@@ -115,3 +115,13 @@ def test_prepared_shape_exposes_the_search_measures(symcorr, demo):
     X, part = np.asarray(A.embedding_positions), np.asarray(A.embedding_part)
     assert X.shape == (A.skeleton.n_nodes, 3) and part.shape == (A.skeleton.n_nodes,) and np.all(part == 0)
     assert np.isfinite(X).all() and np.ptp(X, axis=0).min() > 0  # a 3-D spread, not a line
+
+
+def test_icd_variants_keep_the_identity(symcorr, demo):
+    V, F = symcorr.read_mesh(str(demo / "humanoid.obj"))
+    for prep, tol in (({"ic_junction_rings": 0}, {}), ({}, {"icd_ends_only": 1})):
+        A = symcorr.prepare((V, F), options=prep)
+        pairs = symcorr.match(A, A, tolerances=tol)["match_pairs"]
+        assert len(pairs) == A.n_features and (pairs[:, 0] == pairs[:, 1]).all()
+    with pytest.raises(Exception):
+        symcorr.prepare((V, F), options={"ic_junction_ring": 1})  # misspelt: refused, not ignored

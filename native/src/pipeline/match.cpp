@@ -44,7 +44,12 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
                                        : "no candidate long enough to vote";
       return r;
     }
-    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, o.sa)
+    SAOptions sa = o.sa;
+    if (so.icd_ends_only) {
+      sa.icd_source_mask.assign(P.n_features(), false);
+      for (int f = 0; f < P.n_features(); ++f) sa.icd_source_mask[f] = P.features[f].kind == NodeKind::End;
+    }
+    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, sa)
                                        : greedy_selection(v, *P.ic, *Q.ic, o.sa);
   }
   for (size_t i = 0; i < r.sa.matches.size(); ++i)

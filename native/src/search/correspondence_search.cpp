@@ -49,6 +49,7 @@ struct Searcher {
   // Max-heap on ICD keeps the best `max_candidates` leaves.
   std::priority_queue<std::pair<double, int>> heap;
   std::vector<Candidate> store;
+  std::vector<std::pair<int, int>> ends;  // scratch: the end-feature pairs of a leaf
 
   Searcher(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) : ctx{P, Q, o, {}, {}, {}, {}, {}} {
     ctx.match_of_p.assign(P.n_features(), -1);
@@ -111,9 +112,16 @@ struct Searcher {
     best = std::max(best, k);
     if (k < ctx.opt.min_leaf_ratio * best) return;  // too short to ever vote: skip its ICD
     const bool full = static_cast<int>(store.size()) >= ctx.opt.max_candidates;
+    const std::vector<std::pair<int, int>>* scored = &ctx.matched;
+    if (ctx.opt.icd_ends_only) {
+      ends.clear();
+      for (const auto& m : ctx.matched)
+        if (ctx.P.features[m.first].kind == NodeKind::End) ends.push_back(m);
+      if (ends.size() >= 2) scored = &ends;
+    }
     // Once the store is full only a leaf below the worst kept ICD gets in: stop summing above it.
-    const double icd = full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, ctx.matched, heap.top().first)
-                                             : icd_normalized(*ctx.P.ic, *ctx.Q.ic, ctx.matched);
+    const double icd = full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, *scored, heap.top().first)
+                                             : icd_normalized(*ctx.P.ic, *ctx.Q.ic, *scored);
     Candidate c{ctx.matched, icd};
     if (!full) {
       heap.push({c.icd, static_cast<int>(store.size())});

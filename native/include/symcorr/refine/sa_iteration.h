@@ -34,6 +34,9 @@ namespace symcorr {
 struct SAOptions {
   int max_iterations = 200;     ///< supplant/attempt rounds; default 200
   double min_vote_share = 0.05; ///< final pairs need at least this share of their row's votes; default 0.05
+  /// Source features whose pairs count in the global score's ICD (empty = all; fewer than two
+  /// counted pairs = all): `SearchOptions::icd_ends_only` sets it to the end features.
+  std::vector<bool> icd_source_mask;
 };
 
 /// The final correspondence.

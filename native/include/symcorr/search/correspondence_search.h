@@ -94,6 +94,12 @@ struct SearchOptions {
   /// is computed: they cannot vote (`VotingOptions::min_length_ratio`; `match_prepared` uses that
   /// value) and would only take places among the `max_candidates` kept. Default 0.7.
   double min_leaf_ratio = 0.7;
+  /// Score leaves (and the SA's global score) by the ICD of the end-feature pairs only, when there
+  /// are at least two; default off. On the candidates of cat0→cat1 this separates all-correct
+  /// from all-wrong ones far better than the full ICD (median 0.0031 vs 0.0131, against 0.0182 vs
+  /// 0.0157), but over the harness (2 translated copies, with junction rings) the mean thesis
+  /// strict precision falls 0.872 → 0.836: composites lose the junctions' support (0.75 ± 0.35).
+  bool icd_ends_only = false;
 };
 
 /// A candidate correspondence (a root-to-leaf path).
