@@ -50,6 +50,10 @@ struct Searcher {
   std::priority_queue<std::pair<double, int>> heap;
   std::vector<Candidate> store;
   std::vector<std::pair<int, int>> ends;  // scratch: the end-feature pairs of a leaf
+  // prefix_icd[i] = raw ICD of matched[0, i), valid for i <= valid_prefix (a new pair at position k
+  // invalidates the prefixes longer than k).
+  std::vector<double> prefix_icd{0.0};
+  size_t valid_prefix = 0;
 
   Searcher(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) : ctx{P, Q, o, {}, {}, {}, {}, {}} {
     ctx.match_of_p.assign(P.n_features(), -1);
@@ -119,9 +123,22 @@ struct Searcher {
         if (ctx.P.features[m.first].kind == NodeKind::End) ends.push_back(m);
       if (ends.size() >= 2) scored = &ends;
     }
-    // Once the store is full only a leaf below the worst kept ICD gets in: stop summing above it.
-    const double icd = full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, *scored, heap.top().first)
-                                             : icd_normalized(*ctx.P.ic, *ctx.Q.ic, *scored);
+    double icd;
+    if (scored == &ctx.matched) {
+      // ICD of the path from the cached ICDs of its prefixes: sibling leaves share them, and each
+      // prefix's increment (the terms with its last pair) is computed at most once.
+      const size_t n = ctx.matched.size();
+      if (prefix_icd.size() < n + 1) prefix_icd.resize(n + 1, 0.0);
+      for (size_t i = valid_prefix; i < n; ++i)
+        prefix_icd[i + 1] = prefix_icd[i] + icd_increment(*ctx.P.ic, *ctx.Q.ic, ctx.matched.data(), i, ctx.matched[i]);
+      valid_prefix = n;
+      const double per_side = ctx.P.ic->options().include_degenerate ? double(n) * n : double(n) * (n - 1.0);
+      icd = per_side > 0 ? prefix_icd[n] / (per_side * per_side) : 0.0;
+    } else {
+      // Once the store is full only a leaf below the worst kept ICD gets in: stop summing above it.
+      icd = full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, *scored, heap.top().first)
+                                  : icd_normalized(*ctx.P.ic, *ctx.Q.ic, *scored);
+    }
     Candidate c{ctx.matched, icd};
     if (!full) {
       heap.push({c.icd, static_cast<int>(store.size())});
@@ -153,6 +170,7 @@ struct Searcher {
       if (!passes(p, q)) continue;
       ctx.match_of_p[p] = q;
       ctx.match_of_q[q] = p;
+      valid_prefix = std::min(valid_prefix, ctx.matched.size());
       ctx.matched.push_back({p, q});
       dfs(level + 1);
       ctx.matched.pop_back();

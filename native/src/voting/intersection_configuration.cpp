@@ -613,18 +613,23 @@ double icd_normalized_below(const IntersectionConfiguration& source, const Inter
 
 double icd_increment(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
                      const std::vector<std::pair<int, int>>& matches_so_far, std::pair<int, int> new_match) {
+  return icd_increment(source, target, matches_so_far.data(), matches_so_far.size(), new_match);
+}
+
+double icd_increment(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
+                     const std::pair<int, int>* so_far, std::size_t count, std::pair<int, int> new_match) {
   check_compatible(source, target);
-  for (const auto& mt : matches_so_far) check_match(source, target, mt);
+  for (std::size_t a = 0; a < count; ++a) check_match(source, target, so_far[a]);
   check_match(source, target, new_match);
   const bool degenerate = source.options().include_degenerate;
-  const std::size_t n = matches_so_far.size();
+  const std::size_t n = count;
   // One list: old pairs first [0, n_old), then the pairs with the new position [n_old, L.n).
   PairStorage storage;
   PairList L = storage.list(n * (n + 1) / 2 + n + 1);
-  build_pairs(matches_so_far.data(), static_cast<int>(n), degenerate, L);
+  build_pairs(so_far, static_cast<int>(n), degenerate, L);
   const int n_old = L.n;
   for (std::size_t a = 0; a < n; ++a)
-    push_pair(L, new_match.first, matches_so_far[a].first, new_match.second, matches_so_far[a].second, 2.0);
+    push_pair(L, new_match.first, so_far[a].first, new_match.second, so_far[a].second, 2.0);
   if (degenerate) push_pair(L, new_match.first, new_match.first, new_match.second, new_match.second, 1.0);
   const double* S = source.table().data();
   const double* T = target.table().data();

@@ -359,6 +359,10 @@ TEST(IntersectionConfigurationTest, bounded_icd_is_exact_below_the_bound_and_abo
   EXPECT_EQ(icd_normalized_below(ia, ib, mt, 2.0 * exact), exact);
   for (double f : {0.0, 0.1, 0.5, 0.99}) EXPECT_GT(icd_normalized_below(ia, ib, mt, f * exact), f * exact) << f;
   EXPECT_EQ(icd_normalized_below(ia, ib, {}, 0.0), 0.0);
+  // The search scores a path by summing the increments of its prefixes (pointer overload).
+  double sum = 0.0;
+  for (std::size_t i = 0; i < mt.size(); ++i) sum += icd_increment(ia, ib, mt.data(), i, mt[i]);
+  EXPECT_NEAR(sum, intersection_configuration_distance(ia, ib, mt), 1e-12 * sum);
   EXPECT_THROW(icd_normalized_below(ia, ib, {{kNumLabels + 5, 0}}, 1.0), InvalidInputError);
 }
 

@@ -213,4 +213,9 @@ double icd_increment(const IntersectionConfiguration& source, const Intersection
                      const std::vector<std::pair<int, int>>& matches_so_far,
                      std::pair<int, int> new_match);
 
+/// \brief `icd_increment` over the first `count` entries of `so_far` (a prefix of a search path,
+/// without a copy).
+double icd_increment(const IntersectionConfiguration& source, const IntersectionConfiguration& target,
+                     const std::pair<int, int>* so_far, std::size_t count, std::pair<int, int> new_match);
+
 }  // namespace symcorr
