@@ -45,6 +45,11 @@ def test_cli_match_writes_documented_json(cli, demo, tmp_path):
     j = json.loads(out.read_text())
     assert {"source", "target", "matches", "timings_ms"} <= set(j)
     assert all(m["source"] == m["target"] for m in j["matches"])
+    st = j["stats"]  # the fields docs/match_format.md documents
+    assert {"tree_nodes_visited", "pruned", "leaves", "budget_hit", "candidates", "electors", "sa_iterations",
+            "sa_accepted", "sa_initial_paths", "icd"} <= set(st)
+    assert 1 <= st["sa_initial_paths"] <= st["electors"] <= st["candidates"] <= st["leaves"]
+    assert "initial paths" in r.stdout
     bad = subprocess.run([cli, "match", str(demo / "humanoid.obj")], capture_output=True, text=True)
     assert bad.returncode == 1
     missing = subprocess.run([cli, "match", "nope.off", "nope2.off"], capture_output=True, text=True)
