@@ -109,13 +109,8 @@ struct Searcher {
     return -1;
   }
 
-  void leaf() {
-    ++res.stats.leaves;
-    const int k = static_cast<int>(ctx.matched.size());
-    if (k < ctx.opt.min_matches) return;
-    best = std::max(best, k);
-    if (k < ctx.opt.min_leaf_ratio * best) return;  // too short to ever vote: skip its ICD
-    const bool full = static_cast<int>(store.size()) >= ctx.opt.max_candidates;
+  // Normalized ICD of the current path (or of its end pairs with `icd_ends_only`).
+  double leaf_icd(bool store_full) {
     const std::vector<std::pair<int, int>>* scored = &ctx.matched;
     if (ctx.opt.icd_ends_only) {
       ends.clear();
@@ -123,31 +118,38 @@ struct Searcher {
         if (ctx.P.features[m.first].kind == NodeKind::End) ends.push_back(m);
       if (ends.size() >= 2) scored = &ends;
     }
-    double icd;
-    if (scored == &ctx.matched) {
-      // ICD of the path from the cached ICDs of its prefixes: sibling leaves share them, and each
-      // prefix's increment (the terms with its last pair) is computed at most once.
-      const size_t n = ctx.matched.size();
-      if (prefix_icd.size() < n + 1) prefix_icd.resize(n + 1, 0.0);
-      for (size_t i = valid_prefix; i < n; ++i)
-        prefix_icd[i + 1] = prefix_icd[i] + icd_increment(*ctx.P.ic, *ctx.Q.ic, ctx.matched.data(), i, ctx.matched[i]);
-      valid_prefix = n;
-      const double per_side = ctx.P.ic->options().include_degenerate ? double(n) * n : double(n) * (n - 1.0);
-      icd = per_side > 0 ? prefix_icd[n] / (per_side * per_side) : 0.0;
-    } else {
+    if (scored != &ctx.matched) {
       // Once the store is full only a leaf below the worst kept ICD gets in: stop summing above it.
-      icd = full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, *scored, heap.top().first)
-                                  : icd_normalized(*ctx.P.ic, *ctx.Q.ic, *scored);
+      return store_full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, *scored, heap.top().first)
+                                         : icd_normalized(*ctx.P.ic, *ctx.Q.ic, *scored);
     }
-    Candidate c{ctx.matched, icd};
+    // From the cached ICDs of the path's prefixes: sibling leaves share them, and each prefix's
+    // increment (the terms with its last pair) is computed at most once.
+    const size_t n = ctx.matched.size();
+    if (prefix_icd.size() < n + 1) prefix_icd.resize(n + 1, 0.0);
+    for (size_t i = valid_prefix; i < n; ++i)
+      prefix_icd[i + 1] = prefix_icd[i] + icd_increment(*ctx.P.ic, *ctx.Q.ic, ctx.matched.data(), i, ctx.matched[i]);
+    valid_prefix = n;
+    const double per_side = ctx.P.ic->options().include_degenerate ? double(n) * n : double(n) * (n - 1.0);
+    return per_side > 0 ? prefix_icd[n] / (per_side * per_side) : 0.0;
+  }
+
+  void leaf() {
+    ++res.stats.leaves;
+    const int k = static_cast<int>(ctx.matched.size());
+    if (k < ctx.opt.min_matches) return;
+    best = std::max(best, k);
+    if (k < ctx.opt.min_leaf_ratio * best) return;  // too short to ever vote: skip its ICD
+    const bool full = static_cast<int>(store.size()) >= ctx.opt.max_candidates;
+    const double icd = leaf_icd(full);
     if (!full) {
-      heap.push({c.icd, static_cast<int>(store.size())});
-      store.push_back(std::move(c));
-    } else if (!heap.empty() && c.icd < heap.top().first) {
+      heap.push({icd, static_cast<int>(store.size())});
+      store.push_back(Candidate{ctx.matched, icd});
+    } else if (!heap.empty() && icd < heap.top().first) {
       const int slot = heap.top().second;
       heap.pop();
-      store[slot] = std::move(c);
-      heap.push({store[slot].icd, slot});
+      store[slot] = Candidate{ctx.matched, icd};
+      heap.push({icd, slot});
     }
   }
 
