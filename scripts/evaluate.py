@@ -140,6 +140,44 @@ def mesh_label(key):
     return os.path.basename(key).replace(".off", "")
 
 
+def audit_arguments(description, default_categories):
+    """Command-line parser shared by the audit scripts (truth_audit.py, selection_audit.py)."""
+    ap = argparse.ArgumentParser(description=description)
+    ap.add_argument("--data", default=os.path.normpath(os.path.join(REPO, "..", "shared", "data")))
+    ap.add_argument("--categories", default=default_categories)
+    ap.add_argument("--skeleton-cache", metavar="DIR")
+    ap.add_argument("--tolerances", default="", metavar="NAME=X,...")
+    ap.add_argument("--rho", type=float, default=E.RHO)
+    ap.add_argument("--tau", type=float, default=E.TAU)
+    ap.add_argument("--out-md")
+    return ap
+
+
+def audit_runner(ap, argv, prefix):
+    """Parse an audit's arguments and build its Runner and jobs: (args, runner, jobs)."""
+    args = ap.parse_args(argv)
+    try:
+        args.tolerances = {k: float(v) for k, v in (t.split("=", 1) for t in args.tolerances.split(",") if t)}
+    except ValueError:
+        ap.error("--tolerances wants NAME=NUMBER,...")
+    args.disable, args.no_orientation, args.prepare_options, args.perturb = [], False, {}, 1
+    if args.skeleton_cache:
+        args.skeleton_cache = os.path.abspath(args.skeleton_cache)
+        os.makedirs(args.skeleton_cache, exist_ok=True)
+    runner = Runner(os.path.abspath(args.data), args, tempfile.mkdtemp(prefix=prefix))
+    jobs = build_jobs(runner.data, [c for c in args.categories.split(",") if c], False)
+    return args, runner, jobs
+
+
+def emit_report(title, args, lines):
+    """Print an audit's Markdown report and write it to --out-md when given."""
+    text = "# %s%s\n\n" % (title, (", tolerances " + str(args.tolerances)) if args.tolerances else "") + \
+        "\n".join(lines) + "\n"
+    print(text)
+    if args.out_md:
+        open(args.out_md, "w").write(text)
+
+
 def fmt(x, nd=2):
     if x is None:
         return "n/a"

@@ -16,10 +16,8 @@ Per category the table gives correct / evaluable pairs of each rule, summed over
     python3 scripts/selection_audit.py --skeleton-cache /tmp/skcache [--categories tosca-intra,quadruped-cross]
         [--tolerances NAME=X,...] [--out-md audit.md]
 """
-import argparse
 import os
 import sys
-import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -78,26 +76,10 @@ def select(rule, result, rows):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--data", default=os.path.normpath(os.path.join(EV.REPO, "..", "shared", "data")))
-    ap.add_argument("--categories", default=",".join(c for c in EV.DEFAULT_CATEGORIES if not c.startswith("composite")))
-    ap.add_argument("--skeleton-cache", metavar="DIR")
-    ap.add_argument("--tolerances", default="")
-    ap.add_argument("--rho", type=float, default=E.RHO)
-    ap.add_argument("--tau", type=float, default=E.TAU)
-    ap.add_argument("--out-md")
-    args = ap.parse_args(argv)
-    try:
-        args.tolerances = {k: float(v) for k, v in (t.split("=", 1) for t in args.tolerances.split(",") if t)}
-    except ValueError:
-        ap.error("--tolerances wants NAME=NUMBER,...")
-    args.disable, args.no_orientation, args.prepare_options, args.perturb = [], False, {}, 1
-    if args.skeleton_cache:
-        args.skeleton_cache = os.path.abspath(args.skeleton_cache)
-        os.makedirs(args.skeleton_cache, exist_ok=True)
+    ap = EV.audit_arguments(__doc__.split("\n")[0],
+                            ",".join(c for c in EV.DEFAULT_CATEGORIES if not c.startswith("composite")))
     t0 = time.perf_counter()
-    runner = EV.Runner(os.path.abspath(args.data), args, tempfile.mkdtemp(prefix="symcorr_selection_"))
-    jobs = EV.build_jobs(runner.data, [c for c in args.categories.split(",") if c], False)
+    args, runner, jobs = EV.audit_runner(ap, argv, "symcorr_selection_")
     totals, order = {}, []
     lines = ["| category | source | target | candidates | " + " | ".join(RULES) + " |",
              "|---|---|---|---:|" + "---:|" * len(RULES)]
@@ -121,11 +103,7 @@ def main(argv=None):
     for cat in order:
         lines.append("| %s | %s |" % (cat, " | ".join("%d/%d" % tuple(t) for t in totals[cat])))
     lines.append("\nRuntime %.1f s." % (time.perf_counter() - t0))
-    text = "# Selection audit (thesis mode%s)\n\n" % (", tolerances " + str(args.tolerances) if args.tolerances
-                                                     else "") + "\n".join(lines) + "\n"
-    print(text)
-    if args.out_md:
-        open(args.out_md, "w").write(text)
+    EV.emit_report("Selection audit (thesis mode)", args, lines)
     return 0
 
 

@@ -14,7 +14,6 @@ SA iteration can only pick among the candidates the tests let through.
     python3 scripts/truth_audit.py --skeleton-cache /tmp/skcache [--categories tosca-intra] [--mode thesis]
         [--tolerances trunk_distance=0.8] [--out-md audit.md]
 """
-import argparse
 import os
 import sys
 import time
@@ -79,25 +78,10 @@ def audit_pair(runner, job, mode, args):
 
 
 def main(argv=None):
-    ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    ap.add_argument("--data", default=os.path.normpath(os.path.join(EV.REPO, "..", "shared", "data")))
-    ap.add_argument("--categories", default=",".join(EV.DEFAULT_CATEGORIES))
+    ap = EV.audit_arguments(__doc__.split("\n")[0], ",".join(EV.DEFAULT_CATEGORIES))
     ap.add_argument("--mode", default="thesis")
-    ap.add_argument("--skeleton-cache", metavar="DIR")
-    ap.add_argument("--tolerances", default="")
-    ap.add_argument("--rho", type=float, default=E.RHO)
-    ap.add_argument("--tau", type=float, default=E.TAU)
-    ap.add_argument("--out-md")
-    args = ap.parse_args(argv)
-    args.tolerances = {k: float(v) for k, v in (t.split("=", 1) for t in args.tolerances.split(",") if t)}
-    args.disable, args.no_orientation, args.prepare_options = [], False, {}
-    if args.skeleton_cache:
-        args.skeleton_cache = os.path.abspath(args.skeleton_cache)
-        os.makedirs(args.skeleton_cache, exist_ok=True)
-    import tempfile
     t0 = time.perf_counter()
-    runner = EV.Runner(os.path.abspath(args.data), args, tempfile.mkdtemp(prefix="symcorr_audit_"))
-    jobs = EV.build_jobs(runner.data, [c for c in args.categories.split(",") if c], False)
+    args, runner, jobs = EV.audit_runner(ap, argv, "symcorr_audit_")
     lines = ["| category | source | target | truth pairs | first failures (all tests) | " +
              " | ".join(TESTS) + " | ICD truth | ICD result | P strict |",
              "|---|---|---|---:|---|" + "---:|" * len(TESTS) + "---:|---:|---:|"]
@@ -125,11 +109,7 @@ def main(argv=None):
               ", ".join("%s %d" % kv for kv in totals.items()),
               "Truth ICD below the result's ICD on %d of %d pairs. Runtime %.1f s." % (
                   n_lower, n_cmp, time.perf_counter() - t0)]
-    text = "# Truth audit (%s mode%s)\n\n" % (args.mode, (", tolerances " + str(args.tolerances))
-                                              if args.tolerances else "") + "\n".join(lines) + "\n"
-    print(text)
-    if args.out_md:
-        open(args.out_md, "w").write(text)
+    EV.emit_report("Truth audit (%s mode)" % args.mode, args, lines)
     return 0
 
 

@@ -6,6 +6,7 @@
 
 #include "symcorr/io/match_json.h"
 #include "symcorr/shapes/procedural.h"
+#include "prepared_shapes.h"
 
 using namespace symcorr;
 
@@ -19,10 +20,7 @@ TriangleMesh mirrored(const TriangleMesh& m) {
   return r;
 }
 
-const PreparedShape& humanoid() {
-  static const PreparedShape p = prepare_shape(make_humanoid(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
-  return p;
-}
+const PreparedShape& humanoid() { return test::prepared_humanoid(); }
 
 double match_position_error(const PreparedShape& P, const PreparedShape& Q, const MatchResult& r) {
   double worst = 0;

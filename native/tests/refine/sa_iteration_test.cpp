@@ -8,15 +8,13 @@
 
 #include "symcorr/pipeline/match.h"
 #include "symcorr/shapes/procedural.h"
+#include "prepared_shapes.h"
 
 using namespace symcorr;
 
 namespace {
 
-const PreparedShape& humanoid() {
-  static const PreparedShape p = prepare_shape(make_humanoid(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
-  return p;
-}
+const PreparedShape& humanoid() { return test::prepared_humanoid(); }
 
 // Identity pairs of the features in `ids`, or pairs shifted by `shift` (mod F) to make wrong ones.
 Candidate path(const PreparedShape& P, const std::vector<int>& ids, int shift = 0) {

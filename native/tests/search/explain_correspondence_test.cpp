@@ -6,15 +6,13 @@
 #include "symcorr/pipeline/match.h"
 #include "symcorr/search/correspondence_search.h"
 #include "symcorr/shapes/procedural.h"
+#include "prepared_shapes.h"
 
 using namespace symcorr;
 
 namespace {
 
-const PreparedShape& humanoid() {
-  static const PreparedShape p = prepare_shape(make_humanoid(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
-  return p;
-}
+const PreparedShape& humanoid() { return test::prepared_humanoid(); }
 
 }  // namespace
 
