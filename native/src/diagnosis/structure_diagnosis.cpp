@@ -97,7 +97,7 @@ StructureInfo diagnose_structure(const Skeleton& s, const SymmetryInfo& sym, std
   StructureInfo st;
   const int n = s.n_nodes();
   const Adj adj(s);
-  const auto deg = skeleton_degrees(s);
+  const auto deg = skeleton_branch_degrees(s);
   st.core_paths = sym.axes;
   std::set<int> core;
   for (const auto& p : st.core_paths)

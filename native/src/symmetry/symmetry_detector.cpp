@@ -77,7 +77,7 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
   info.partner.assign(n, -1);
   info.symmetry_core.assign(n, -1);
   info.group_of.assign(n, -1);
-  const auto deg = skeleton_degrees(skel);
+  const auto deg = skeleton_branch_degrees(skel);
 
   // Links incident to each junction.
   std::vector<std::vector<int>> at(n);

@@ -154,3 +154,40 @@ TEST(StructureDiagnosisTest, unity_adjusting_keeps_a_dead_end_extra_subtree) {
   for (const auto& w : gst.weak_connecters) cut_at_hand |= (w[0] == g.a || w[1] == g.a);
   EXPECT_TRUE(cut_at_hand);
 }
+
+// A joint edge (a prop touching the body) does not make a junction: a regular axis node with a
+// joint edge to a prop is not a core node (kinds, symmetry and diagnosis all count branch degrees).
+TEST(StructureDiagnosisTest, joint_edge_does_not_make_a_core_node) {
+  TwoHands t;
+  Skeleton s = t.s;
+  const int n = s.n_nodes();
+  const int mid = n, prop_a = n + 1, prop_b = n + 2;  // mid splits c0–c1; the prop hangs off it
+  s.positions.conservativeResize(n + 3, 3);
+  s.positions.row(mid) << 0, 0, 0.5;
+  s.positions.row(prop_a) << 0.3, 0, 0.5;
+  s.positions.row(prop_b) << 0.8, 0, 0.5;
+  s.radius.conservativeResize(n + 3);
+  s.radius.tail(3).setConstant(0.05);
+  std::vector<std::array<int, 2>> edges;
+  for (const auto& e : s.edges)
+    if (!((e[0] == t.c0 && e[1] == t.c1) || (e[0] == t.c1 && e[1] == t.c0))) edges.push_back(e);
+  edges.push_back({t.c0, mid});
+  edges.push_back({mid, t.c1});
+  edges.push_back({prop_a, prop_b});
+  edges.push_back({mid, prop_a});  // the joint edge
+  s.edges = edges;
+  s.edge_is_joint.assign(s.edges.size(), false);
+  s.edge_is_joint.back() = true;
+  normalize_skeleton(s);
+  ASSERT_EQ(s.kind[mid], NodeKind::Regular);  // kinds ignore joint edges
+  SymmetryInfo sym = t.symmetry();
+  sym.links = skeleton_links(s, std::vector<bool>(s.n_nodes(), false));
+  sym.axes = {{t.c0, mid, t.c1, t.head}};
+  sym.partner.resize(s.n_nodes(), -1);
+  sym.symmetry_core.resize(s.n_nodes(), -1);
+  std::vector<bool> f(s.n_nodes());
+  for (int i = 0; i < s.n_nodes(); ++i) f[i] = s.kind[i] != NodeKind::Regular;
+  const StructureInfo st = diagnose_structure(s, sym, f);
+  EXPECT_EQ(std::count(st.core_nodes.begin(), st.core_nodes.end(), mid), 0);
+  EXPECT_EQ(std::count(st.core_nodes.begin(), st.core_nodes.end(), t.c1), 1);
+}
