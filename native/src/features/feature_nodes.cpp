@@ -8,13 +8,8 @@ namespace symcorr {
 
 int feature_surface_vertex(const Skeleton& skel, const TriangleMesh& mesh, int node) {
   const Eigen::RowVector3d p = skel.positions.row(node);
-  // Branch adjacency: joint edges (a prop touching the body) do not make an end a regular node.
-  std::vector<std::vector<int>> adj(skel.n_nodes());
-  for (size_t e = 0; e < skel.edges.size(); ++e) {
-    if (e < skel.edge_is_joint.size() && skel.edge_is_joint[e]) continue;
-    adj[skel.edges[e][0]].push_back(skel.edges[e][1]);
-    adj[skel.edges[e][1]].push_back(skel.edges[e][0]);
-  }
+  // Joint edges (a prop touching the body) do not make an end a regular node.
+  const auto adj = skeleton_branch_adjacency(skel);
   const bool is_end = adj[node].size() == 1;
   int best = -1;
   if (is_end) {

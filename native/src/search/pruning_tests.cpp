@@ -102,12 +102,28 @@ RowMatrixX3d normalized_embedding(const PreparedShape& S) {
   return X;
 }
 
+// spatial_map for exactly 3 columns, with fixed-size matrices (same decisions and map).
+Eigen::Matrix3d spatial_map3(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, double min_condition, bool& ok) {
+  ok = false;
+  const double scale = X.colwise().norm().maxCoeff();
+  // sqrt(det(X Xᵀ)) = |det X| for a square X.
+  if (!(scale > 0) || std::abs(X.determinant()) < 1e-3 * scale * scale * scale) return Eigen::Matrix3d::Zero();
+  if (min_condition > 0) {
+    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(X).singularValues();
+    if (sv(2) < min_condition * sv(0)) return Eigen::Matrix3d::Zero();
+  }
+  ok = true;
+  return Y * X.inverse();
+}
+
 // The linear map A = Y Xᵀ (X Xᵀ)⁻¹ taking the columns of X to those of Y (least squares when there
-// are more than 3 columns; with 3 it is Y X⁻¹). `ok` is false when X cannot define a map:
-// sqrt(det(X Xᵀ)) (= |det X| for 3 columns) below 1e-3 × the longest column cubed, or, when
-// `min_condition` > 0, the smallest singular value of X below `min_condition` × the largest.
+// are more than 3 columns; with 3 it is Y X⁻¹, computed with fixed-size matrices: the default,
+// at every node of the search tree). `ok` is false when X cannot define a map: sqrt(det(X Xᵀ))
+// (= |det X| for 3 columns) below 1e-3 × the longest column cubed, or, when `min_condition` > 0,
+// the smallest singular value of X below `min_condition` × the largest.
 Eigen::Matrix3d spatial_map(const Eigen::Ref<const Eigen::Matrix3Xd>& X, const Eigen::Ref<const Eigen::Matrix3Xd>& Y,
                             double min_condition, bool& ok) {
+  if (X.cols() == 3) return spatial_map3(X, Y, min_condition, ok);
   ok = false;
   const Eigen::Matrix3d XXt = X * X.transpose();
   const double scale = X.colwise().norm().maxCoeff();
@@ -119,21 +135,6 @@ Eigen::Matrix3d spatial_map(const Eigen::Ref<const Eigen::Matrix3Xd>& X, const E
   }
   ok = true;
   return (Y * X.transpose()) * XXt.inverse();
-}
-
-// spatial_map for exactly 3 columns, with fixed-size matrices (same decisions and map).
-Eigen::Matrix3d spatial_map3(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, double min_condition, bool& ok) {
-  ok = false;
-  const double scale = X.colwise().norm().maxCoeff();
-  // sqrt(det(X Xᵀ)) = |det X| for a square X.
-  const double det = X.determinant();
-  if (!(scale > 0) || std::abs(det) < 1e-3 * scale * scale * scale) return Eigen::Matrix3d::Zero();
-  if (min_condition > 0) {
-    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(X).singularValues();
-    if (sv(2) < min_condition * sv(0)) return Eigen::Matrix3d::Zero();
-  }
-  ok = true;
-  return Y * X.inverse();
 }
 
 // ||A − R||_F with R = U Vᵀ (from A = U Σ Vᵀ) the polar factor, the closest orthogonal matrix. The
@@ -192,56 +193,37 @@ bool test_spatial(const SearchContext& c, int p, int q) {
   const int n_refs = n_hyp + static_cast<int>(c.matched.size());
   const int limit = c.opt.spatial_references > 0 ? std::max(3, c.opt.spatial_references) : 1 << 30;
   const int max_cols = std::min(limit, n_refs);
-  // Up to 16 columns live on the stack (the default uses 3).
-  using SmallCols = Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 16>;
-  SmallCols Xs, Ys;
-  Eigen::Matrix3Xd Xd, Yd;
-  const bool small = max_cols <= 16;
-  if (small) {
-    Xs.resize(3, max_cols);
-    Ys.resize(3, max_cols);
-  } else {
-    Xd.resize(3, max_cols);
-    Yd.resize(3, max_cols);
-  }
-  int cols = 0;
-  for (int i = 0; i < n_refs && cols < max_cols; ++i) {
-    const std::pair<int, int> r = i < n_hyp ? hyp[i] : c.matched[c.matched.size() - 1 - (i - n_hyp)];
-    const auto [a, b] = r;
-    const int na = c.P.features[a].node, nb = c.Q.features[b].node;
-    if (c.P.embedding.part[na] != part_p || c.Q.embedding.part[nb] != part_q || a == p || b == q) continue;
-    // Matches are distinct; only a hypothesis can repeat an earlier reference.
-    bool seen = false;
-    for (int j = 0; j < std::min(i, n_hyp) && !seen; ++j) seen = hyp[j] == r;
-    if (seen) continue;
-    const Eigen::Vector3d x = (c.emb_p.row(na) - c.emb_p.row(np)).transpose();
-    const Eigen::Vector3d y = (c.emb_q.row(nb) - c.emb_q.row(nq)).transpose();
-    if (small) {
-      Xs.col(cols) = x;
-      Ys.col(cols) = y;
-    } else {
-      Xd.col(cols) = x;
-      Yd.col(cols) = y;
+  // Fill X, Y with the reference vectors; decide on the first `cols` of them.
+  auto decide = [&](auto& X, auto& Y) {
+    int cols = 0;
+    for (int i = 0; i < n_refs && cols < max_cols; ++i) {
+      const std::pair<int, int> r = i < n_hyp ? hyp[i] : c.matched[c.matched.size() - 1 - (i - n_hyp)];
+      const auto [a, b] = r;
+      const int na = c.P.features[a].node, nb = c.Q.features[b].node;
+      if (c.P.embedding.part[na] != part_p || c.Q.embedding.part[nb] != part_q || a == p || b == q) continue;
+      // Matches are distinct; only a hypothesis can repeat an earlier reference.
+      bool seen = false;
+      for (int j = 0; j < std::min(i, n_hyp) && !seen; ++j) seen = hyp[j] == r;
+      if (seen) continue;
+      X.col(cols) = (c.emb_p.row(na) - c.emb_p.row(np)).transpose();
+      Y.col(cols) = (c.emb_q.row(nb) - c.emb_q.row(nq)).transpose();
+      ++cols;
     }
-    ++cols;
+    if (cols < 3) return true;  // not enough structure yet
+    bool ok1 = false, ok2 = false;
+    const Eigen::Matrix3d A_pq = spatial_map(X.leftCols(cols), Y.leftCols(cols), c.opt.spatial_min_condition, ok1);
+    const Eigen::Matrix3d A_qp = spatial_map(Y.leftCols(cols), X.leftCols(cols), c.opt.spatial_min_condition, ok2);
+    if (!ok1 || !ok2) return true;
+    const double tol = c.opt.rotation_distortion_tolerance;
+    return polar_distortion_at_most(A_pq, tol) && polar_distortion_at_most(A_qp, tol);
+  };
+  // Up to 16 columns on the stack (the default uses 3), more on the heap.
+  if (max_cols <= 16) {
+    Eigen::Matrix<double, 3, Eigen::Dynamic, Eigen::ColMajor, 3, 16> X(3, max_cols), Y(3, max_cols);
+    return decide(X, Y);
   }
-  if (cols < 3) return true;  // not enough structure yet
-  bool ok1 = false, ok2 = false;
-  Eigen::Matrix3d A_pq, A_qp;
-  if (cols == 3) {  // the thesis's case (the default): fixed-size A = Y X⁻¹
-    const Eigen::Matrix3d X3 = Xs.leftCols<3>(), Y3 = Ys.leftCols<3>();
-    A_pq = spatial_map3(X3, Y3, c.opt.spatial_min_condition, ok1);
-    A_qp = spatial_map3(Y3, X3, c.opt.spatial_min_condition, ok2);
-  } else if (small) {
-    A_pq = spatial_map(Xs.leftCols(cols), Ys.leftCols(cols), c.opt.spatial_min_condition, ok1);
-    A_qp = spatial_map(Ys.leftCols(cols), Xs.leftCols(cols), c.opt.spatial_min_condition, ok2);
-  } else {
-    A_pq = spatial_map(Xd.leftCols(cols), Yd.leftCols(cols), c.opt.spatial_min_condition, ok1);
-    A_qp = spatial_map(Yd.leftCols(cols), Xd.leftCols(cols), c.opt.spatial_min_condition, ok2);
-  }
-  if (!ok1 || !ok2) return true;
-  const double tol = c.opt.rotation_distortion_tolerance;
-  return polar_distortion_at_most(A_pq, tol) && polar_distortion_at_most(A_qp, tol);
+  Eigen::Matrix3Xd X(3, max_cols), Y(3, max_cols);
+  return decide(X, Y);
 }
 
 bool test_orientation(const SearchContext& c, int p, int q) {

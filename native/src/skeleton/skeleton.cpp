@@ -27,15 +27,24 @@ NodeKind node_kind_from_name(const std::string& name) {
   throw InvalidInputError("unknown node kind '" + name + "' (expected end, junction or regular)");
 }
 
-std::vector<std::vector<int>> skeleton_adjacency(const Skeleton& skel) {
+namespace {
+
+std::vector<std::vector<int>> adjacency(const Skeleton& skel, bool with_joint_edges) {
   std::vector<std::vector<int>> adj(skel.n_nodes());
-  for (const auto& e : skel.edges) {
-    adj[e[0]].push_back(e[1]);
-    adj[e[1]].push_back(e[0]);
+  for (size_t e = 0; e < skel.edges.size(); ++e) {
+    if (!with_joint_edges && e < skel.edge_is_joint.size() && skel.edge_is_joint[e]) continue;
+    adj[skel.edges[e][0]].push_back(skel.edges[e][1]);
+    adj[skel.edges[e][1]].push_back(skel.edges[e][0]);
   }
   for (auto& l : adj) std::sort(l.begin(), l.end());
   return adj;
 }
+
+}  // namespace
+
+std::vector<std::vector<int>> skeleton_adjacency(const Skeleton& skel) { return adjacency(skel, true); }
+
+std::vector<std::vector<int>> skeleton_branch_adjacency(const Skeleton& skel) { return adjacency(skel, false); }
 
 std::vector<int> skeleton_degrees(const Skeleton& skel) {
   std::vector<int> deg(skel.n_nodes(), 0);

@@ -51,6 +51,9 @@ struct Skeleton {
 /// Adjacency lists of the skeleton graph (sorted neighbour ids).
 std::vector<std::vector<int>> skeleton_adjacency(const Skeleton& skel);
 
+/// Adjacency lists without the joint edges (`edge_is_joint`): the branches of the skeleton.
+std::vector<std::vector<int>> skeleton_branch_adjacency(const Skeleton& skel);
+
 /// Node degrees in the whole graph (joint edges included).
 std::vector<int> skeleton_degrees(const Skeleton& skel);
 
