@@ -65,10 +65,11 @@ From a few human source meshes of pairs.tsv and the ground truth of their pairs.
 * ``composite-two``: two copies of the human, the second translated sideways so that its left
   hand sinks into the first copy's right hand.
 Each is concatenated into one mesh (numpy), prepared and matched (as source) against the plain
-target. Only source features whose surface_vertex < #V of the human (for ``composite-two`` the
-first copy) are evaluated, with the plain human's geodesics and area. Matches of other source
-features land "on the props" (for composite-two: on the second copy) and are failures: the
-table gives their count and the precision counting them as wrong.
+target. Only source features on the human are evaluated, with the plain human's geodesics and
+area. For ``composite-two`` "the human" is the copy that holds most of the matches (the first on a
+tie; both copies are the same human, so either is a right answer) and the other copy is the prop.
+Matches of other source features land "on the props" and are failures: the table gives their
+count and the precision counting them as wrong.
 
 Self-check (``--self-check``)
 -----------------------------
@@ -394,16 +395,20 @@ class Runner:
             row["oriented"] = [src.get("oriented"), tgt.get("oriented")]
             row["n_features"] = [len(src["feature_nodes"]), len(tgt["feature_nodes"])]
             human_n = S.n if job.composite else None
-            ev = E.evaluate(gt, res["matches"], src["feature_nodes"], tgt["feature_nodes"], S, T, human_n=human_n,
-                            rho=self.args.rho, tau=self.args.tau)
+            graded = src["feature_nodes"]
             if job.composite == "two":
-                # the second copy is the same human: score its matches with the shifted ids (JSON only)
-                shifted = [dict(f, surface_vertex=int(f["surface_vertex"]) - S.n)
-                           if S.n <= int(f["surface_vertex"]) < 2 * S.n else f for f in src["feature_nodes"]]
-                ev2 = E.evaluate(gt, res["matches"], shifted, tgt["feature_nodes"], S, T, human_n=None,
-                                 rho=self.args.rho, tau=self.args.tau)
-                row["either_copy"] = {k: ev2[k] for k in ("evaluable", "correct_strict", "correct_flip",
-                                                          "precision_strict", "precision_flip")}
+                # Both copies are the same human: "the human" is the copy that holds most of the
+                # matches (the first on a tie), the other copy is the prop. Swap the copies' vertex
+                # ranges when the second one holds more, so that it is graded as the human.
+                sv = {f["id"]: int(f["surface_vertex"]) for f in graded}
+                on_second = sum(1 for m in res["matches"] if S.n <= sv.get(m["source"], -1) < 2 * S.n)
+                row["graded_copy"] = 2 if on_second > len(res["matches"]) - on_second else 1
+                if row["graded_copy"] == 2:
+                    graded = [dict(f, surface_vertex=(int(f["surface_vertex"]) - S.n
+                                                      if int(f["surface_vertex"]) >= S.n
+                                                      else int(f["surface_vertex"]) + S.n)) for f in graded]
+            ev = E.evaluate(gt, res["matches"], graded, tgt["feature_nodes"], S, T, human_n=human_n,
+                            rho=self.args.rho, tau=self.args.tau)
             row.update(ev)
             row["source_features"] = src["feature_nodes"]
             row["target_features"] = tgt["feature_nodes"]
@@ -475,8 +480,8 @@ def composite_table(rows):
         note = []
         if r.get("error"):
             note.append("ERROR " + r["error"][:120])
-        if r.get("either_copy"):
-            note.append("2nd copy = human: P strict %s" % fmt(r["either_copy"]["precision_strict"]))
+        if r.get("graded_copy") == 2:
+            note.append("graded on the 2nd copy (it holds most matches)")
         out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             mesh_label(r["source"]), mesh_label(r["target"]), r["mode"], fmt(r.get("matches")),
             fmt(r.get("human_part_matches")), fmt(r.get("evaluable")), fmt(r.get("precision_strict")),

@@ -48,6 +48,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "trunk_core_share") o.search.trunk_core_share_tolerance = x;
     else if (key == "path_length") o.search.path_length_tolerance = x;
     else if (key == "path_radius") o.search.path_radius_tolerance = x;
+    else if (key == "part_consistency") o.search.part_consistency = x != 0;
     else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
     else if (key == "orientation_confidence") o.search.orientation_confidence = x;
     else if (key == "spatial_references") o.search.spatial_references = static_cast<int>(x);
@@ -78,6 +79,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "canonical_samples") o.canonical_form.samples = static_cast<int>(x);
     else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
     else if (key == "orientation_min_chirality") o.orientation_min_chirality = x;
+    else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;

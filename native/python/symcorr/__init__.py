@@ -68,7 +68,7 @@ def match(source, target, mode="thesis", partial=True, orientation=True, max_tre
     Returns the result as a dict with the fields of the ``symcorr.match/1`` JSON format;
     ``matches`` also comes as numpy arrays under ``match_pairs`` (#M×2 feature ids) and
     ``match_scores``. ``tolerances`` overrides numeric options by name: centricity,
-    trunk_distance, path_length, path_radius, rotation_distortion, orientation_confidence,
+    trunk_distance, path_length, path_radius, part_consistency, rotation_distortion, orientation_confidence,
     part_share, null_slack, max_candidates, min_length_ratio, min_vote_share, sa_iterations, icd_ends_only
     (see SearchOptions in correspondence_search.h; unknown names raise).
     """

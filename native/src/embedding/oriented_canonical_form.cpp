@@ -25,28 +25,29 @@ void volumes(const TriangleMesh& mesh, const std::vector<bool>& in, const Eigen:
   }
 }
 
-}  // namespace
+// Areas of the mesh's connected components.
+std::vector<double> component_areas(const TriangleMesh& mesh, const FaceComponents& comps, const Eigen::VectorXd& fa) {
+  std::vector<double> comp_area(std::max(1, comps.count), 0.0);
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    if (comps.face_component[f] >= 0 && std::isfinite(fa[f])) comp_area[comps.face_component[f]] += fa[f];
+  return comp_area;
+}
 
-OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const HeatMethodSolver& heat,
-                                              const CanonicalFormOptions& o) {
+// The oriented canonical form of component `comp` (steps 1-5 of the file comment).
+OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMethodSolver& heat,
+                                        const CanonicalFormOptions& o, const FaceComponents& comps,
+                                        const Eigen::VectorXd& fa, int comp) {
   OrientedCanonicalForm out;
   const int n = mesh.n_vertices();
   out.positions = RowMatrixX3d::Zero(n, 3);
   out.in_component.assign(n, false);
+  out.component = comp;
   if (n < 4 || mesh.n_faces() < 4) return out;
-
-  // The largest component by area.
-  const FaceComponents comps = face_components(mesh);
-  const Eigen::VectorXd fa = face_areas(mesh);
-  std::vector<double> comp_area(std::max(1, comps.count), 0.0);
-  for (int f = 0; f < mesh.n_faces(); ++f)
-    if (comps.face_component[f] >= 0 && std::isfinite(fa[f])) comp_area[comps.face_component[f]] += fa[f];
-  const int big = static_cast<int>(std::max_element(comp_area.begin(), comp_area.end()) - comp_area.begin());
   int first = -1;
   for (int v = 0; v < n && first < 0; ++v)
-    if (comps.vertex_component[v] == big) first = v;
+    if (comps.vertex_component[v] == comp) first = v;
   if (first < 0) return out;
-  for (int v = 0; v < n; ++v) out.in_component[v] = comps.vertex_component[v] == big;
+  for (int v = 0; v < n; ++v) out.in_component[v] = comps.vertex_component[v] == comp;
 
   // Farthest-point samples; the first is the vertex farthest from `first`.
   const int K = std::max(4, o.samples);
@@ -136,6 +137,33 @@ OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const He
   for (int v = 0; v < n; ++v)
     if (!out.in_component[v]) out.positions.row(v) = out.centroid;
   return out;
+}
+
+}  // namespace
+
+OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const HeatMethodSolver& heat,
+                                              const CanonicalFormOptions& o) {
+  const FaceComponents comps = face_components(mesh);
+  const Eigen::VectorXd fa = face_areas(mesh);
+  const std::vector<double> area = component_areas(mesh, comps, fa);
+  const int big = static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin());
+  return form_of_component(mesh, heat, o, comps, fa, big);
+}
+
+std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& mesh, const HeatMethodSolver& heat,
+                                                            const CanonicalFormOptions& o, double min_area_share) {
+  const FaceComponents comps = face_components(mesh);
+  const Eigen::VectorXd fa = face_areas(mesh);
+  const std::vector<double> area = component_areas(mesh, comps, fa);
+  std::vector<int> order(area.size());
+  for (size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return area[a] > area[b]; });
+  std::vector<OrientedCanonicalForm> forms;
+  for (int c : order) {
+    if (!forms.empty() && !(area[c] >= min_area_share * area[order[0]])) break;
+    forms.push_back(form_of_component(mesh, heat, o, comps, fa, c));
+  }
+  return forms;
 }
 
 double canonical_chirality(const OrientedCanonicalForm& form, int a, int b, int c) {

@@ -346,12 +346,21 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     S.orientation_node.assign(F, false);
     for (int f : ends) S.orientation_node[f] = true;
     const bool canonical = opt.orientation_method == OrientationMethod::CanonicalForm;
-    OrientedCanonicalForm form;
+    // One canonical form per large enough mesh component; a triple has a handedness only when its
+    // three points lie in one decided form.
+    std::vector<OrientedCanonicalForm> forms;
+    std::vector<int> form_of(mesh.n_vertices(), -1);
     if (canonical && S.oriented) {
-      form = oriented_canonical_form(mesh, heat, opt.canonical_form);
-      if (!form.decided)
-        S.messages.push_back("orientation test silent for this shape: its canonical form could not be oriented "
-                             "(volume ratio " + std::to_string(form.volume_ratio).substr(0, 4) + ")");
+      forms = oriented_canonical_forms(mesh, heat, opt.canonical_form, opt.orientation_component_share);
+      for (size_t k = 0; k < forms.size(); ++k) {
+        for (int v = 0; v < mesh.n_vertices(); ++v)
+          if (forms[k].in_component[v]) form_of[v] = static_cast<int>(k);
+        if (!forms[k].decided)
+          S.messages.push_back(std::string("orientation test silent for ") +
+                               (k == 0 ? "this shape" : "mesh component " + std::to_string(k + 1) + " (by area)") +
+                               ": its canonical form could not be oriented (volume ratio " +
+                               std::to_string(forms[k].volume_ratio).substr(0, 4) + ")");
+      }
     }
     std::vector<Eigen::MatrixX3d> grads(F);
     if (!canonical)
@@ -384,10 +393,12 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
           if (canonical) {
             // Chirality in the oriented canonical form; below the threshold: 0 (not used), else
             // scaled so that it passes the search's confidence check.
-            double h = form.decided ? canonical_chirality(form, S.features[fa].surface_vertex,
-                                                          S.features[fb].surface_vertex,
-                                                          S.features[fc].surface_vertex)
-                                    : 0.0;
+            const int va = S.features[fa].surface_vertex, vb = S.features[fb].surface_vertex,
+                      vc = S.features[fc].surface_vertex;
+            const int k = form_of[va];
+            double h = k >= 0 && form_of[vb] == k && form_of[vc] == k && forms[k].decided
+                           ? canonical_chirality(forms[k], va, vb, vc)
+                           : 0.0;
             h = std::abs(h) < opt.orientation_min_chirality ? 0.0 : h / opt.orientation_min_chirality;
             if (S.orientation_flipped) h = -h;
             put_triple(fa, fb, fc, h);

@@ -36,15 +36,20 @@ bool test_trunk_distance(const SearchContext& c, int p, int q) {
 namespace {
 
 // Whether the relative difference of M_P(p, pj) and M_Q(q, qj) stays within `tol` for every
-// matched (pj, qj), pairs with a non-finite value on either side skipped (a path across a weak
-// connecter). Takes the transposes, so that row p of M is the contiguous column p.
+// matched (pj, qj). A pair with a non-finite value (no path: across a weak connecter) on both
+// sides is skipped; on one side only, it fails when `finite_on_both` is set, else it is skipped.
+// Takes the transposes, so that row p of M is the contiguous column p.
 bool paths_agree(const Eigen::MatrixXd& MP_t, const Eigen::MatrixXd& MQ_t, const SearchContext& c, int p, int q,
-                 double tol) {
+                 double tol, bool finite_on_both = false) {
   const double* a_col = MP_t.data() + static_cast<Eigen::Index>(p) * MP_t.rows();
   const double* b_col = MQ_t.data() + static_cast<Eigen::Index>(q) * MQ_t.rows();
   for (const auto& [pj, qj] : c.matched) {
     const double a = a_col[pj], b = b_col[qj];
-    if (!std::isfinite(a) || !std::isfinite(b)) continue;
+    const bool fa = std::isfinite(a), fb = std::isfinite(b);
+    if (!fa || !fb) {
+      if (finite_on_both && fa != fb) return false;
+      continue;
+    }
     if (relative_difference(a, b) > tol) return false;
   }
   return true;
@@ -53,7 +58,8 @@ bool paths_agree(const Eigen::MatrixXd& MP_t, const Eigen::MatrixXd& MQ_t, const
 }  // namespace
 
 bool test_path_length(const SearchContext& c, int p, int q) {
-  return paths_agree(c.path_length_p_t, c.path_length_q_t, c, p, q, c.opt.path_length_tolerance);
+  return paths_agree(c.path_length_p_t, c.path_length_q_t, c, p, q, c.opt.path_length_tolerance,
+                     c.opt.part_consistency);
 }
 
 bool test_path_radius(const SearchContext& c, int p, int q) {

@@ -109,3 +109,44 @@ TEST(OrientedCanonicalFormTest, tiny_or_split_meshes_give_an_undecided_or_partia
   EXPECT_EQ(in, big.n_vertices());
   EXPECT_DOUBLE_EQ(canonical_chirality(b, big.n_vertices(), b.samples[0], b.samples[1]), 0.0);
 }
+
+TEST(OrientedCanonicalFormTest, every_large_component_gets_its_own_frame) {
+  // Two copies of the quadruped side by side (two figures that only touch) and a small stick.
+  const TriangleMesh q = make_quadruped(), stick = make_stick(0.3, 0.03);
+  TriangleMesh second = q;
+  second.V.col(0).array() += 1.5 * (q.V.col(0).maxCoeff() - q.V.col(0).minCoeff());
+  const TriangleMesh all = merge_meshes({q, second, stick});
+  const HeatMethodSolver heat(all);
+  const std::vector<OrientedCanonicalForm> forms = oriented_canonical_forms(all, heat);
+  ASSERT_EQ(forms.size(), 2u);  // the stick is below 0.1 x the largest area
+  const int n = q.n_vertices();
+  int in0 = 0, in1 = 0;
+  for (int v = 0; v < all.n_vertices(); ++v) {
+    in0 += forms[0].in_component[v];
+    in1 += forms[1].in_component[v];
+    EXPECT_FALSE(forms[0].in_component[v] && forms[1].in_component[v]);
+  }
+  EXPECT_EQ(in0, n);
+  EXPECT_EQ(in1, n);
+  EXPECT_NE(forms[0].component, forms[1].component);
+  // Both frames are decided and give the same handedness to corresponding triples: the copy is
+  // a translation, which keeps the orientation.
+  ASSERT_TRUE(forms[0].decided && forms[1].decided);
+  const OrientedCanonicalForm& a = forms[0].in_component[0] ? forms[0] : forms[1];
+  const OrientedCanonicalForm& b = forms[0].in_component[0] ? forms[1] : forms[0];
+  int decided = 0, same = 0;
+  const auto& s = a.samples;
+  for (size_t i = 0; i < s.size(); ++i)
+    for (size_t j = i + 1; j < s.size(); ++j)
+      for (size_t k = j + 1; k < s.size(); ++k) {
+        const double x = canonical_chirality(a, s[i], s[j], s[k]);
+        const double y = canonical_chirality(b, s[i] + n, s[j] + n, s[k] + n);
+        if (std::abs(x) < 0.1 || std::abs(y) < 0.1) continue;
+        ++decided;
+        same += (x > 0) == (y > 0);
+      }
+  EXPECT_GT(decided, 100);
+  EXPECT_GE(same, decided - decided / 50);
+  // The single-form call is the largest component's form; the share limit can keep only it.
+  EXPECT_EQ(oriented_canonical_forms(all, heat, {}, 2.0).size(), 1u);
+}

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "symcorr/pipeline/match.h"
 #include "symcorr/search/correspondence_search.h"
@@ -76,4 +77,37 @@ TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_incomparable_cores
   EXPECT_GE(trunk_failures(o), 1);  // default tolerance 2: always applies
   o.trunk_core_share_tolerance = 0.3;
   EXPECT_EQ(trunk_failures(o), 0);
+}
+
+TEST(ExplainCorrespondenceTest, part_consistency_keeps_a_cut_off_feature_out_of_a_connected_match) {
+  // Q is P with one end feature cut off by a weak connecter: no path joins it to the other
+  // features. On the identity, that end and the features before it in search order are joined on
+  // P and not on Q: with `part_consistency` the path-length test rejects the end; without it the
+  // missing paths are skipped and every pair passes.
+  const PreparedShape& P = humanoid();
+  PreparedShape Q = P;
+  const std::vector<int> order = search_order(P, MatchMode::Thesis);
+  int cut = -1;
+  for (int k = static_cast<int>(order.size()) - 1; k >= 2 && cut < 0; --k)
+    if (P.features[order[k]].kind == NodeKind::End) cut = order[k];
+  ASSERT_GE(cut, 0);
+  for (int g = 0; g < Q.n_features(); ++g)
+    if (g != cut) Q.path_length(cut, g) = Q.path_length(g, cut) = std::numeric_limits<double>::infinity();
+  std::vector<std::pair<int, int>> identity;
+  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
+  auto verdict = [&](const SearchOptions& so) {
+    for (const auto& v : explain_correspondence(P, Q, identity, so))
+      if (v.source == cut) return v.failed_test;
+    return -2;
+  };
+  SearchOptions o;
+  o.part_consistency = false;
+  EXPECT_EQ(verdict(o), -1);
+  o.part_consistency = true;
+  EXPECT_EQ(verdict(o), static_cast<int>(PruneTest::PathLength));
+  // The features before it in search order (joined on both shapes) still pass.
+  for (const auto& v : explain_correspondence(P, Q, identity, o)) {
+    if (v.source == cut) break;
+    EXPECT_EQ(v.failed_test, -1) << "feature " << v.source;
+  }
 }

@@ -54,7 +54,8 @@ struct CanonicalFormOptions {
 struct OrientedCanonicalForm {
   RowMatrixX3d positions;         ///< #V×3 embedded vertices (rows of other components: the centroid)
   Eigen::RowVector3d centroid = Eigen::RowVector3d::Zero();  ///< area-weighted centroid of the embedded component
-  std::vector<bool> in_component; ///< #V vertex belongs to the embedded (largest) component
+  std::vector<bool> in_component; ///< #V vertex belongs to the embedded component
+  int component = -1;             ///< id of the embedded component (`face_components` numbering)
   std::vector<int> samples;       ///< the farthest-point samples
   int third_axis = 2;             ///< index of the eigen-direction used as the third axis
   double volume_ratio = 0.0;      ///< V_signed / V_abs after the fix (≥ 0)
@@ -66,6 +67,15 @@ struct OrientedCanonicalForm {
 /// give `decided == false`.
 OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const HeatMethodSolver& heat,
                                               const CanonicalFormOptions& options = {});
+
+/// \brief One oriented canonical form per connected component of `mesh` whose area is at least
+/// `min_area_share` × the largest component's, largest first (the first is the form
+/// `oriented_canonical_form` returns). Two figures that only touch (a composite of separate
+/// meshes) each get their own frame: in the largest component's form the other's vertices all sit
+/// at its centroid, so their chirality is 0 and the orientation test is silent there.
+std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& mesh, const HeatMethodSolver& heat,
+                                                            const CanonicalFormOptions& options = {},
+                                                            double min_area_share = 0.1);
 
 /// Chirality of three embedded points: det[y_a − o, y_b − o, y_c − o] / (|y_a − o| |y_b − o| |y_c − o|)
 /// in [−1, 1] (0 when a point coincides with the centroid).

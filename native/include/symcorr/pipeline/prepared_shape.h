@@ -82,6 +82,11 @@ struct PrepareOptions {
   CanonicalFormOptions canonical_form;  ///< options of the canonical form (32 samples)
   /// Canonical-form chirality below this |normalized det| counts as undecided (0); default 0.05.
   double orientation_min_chirality = 0.05;
+  /// Canonical forms: one per mesh component with at least this × the largest component's area
+  /// (`oriented_canonical_forms`); triples across components get no handedness. Default 0.1. A
+  /// value above 1 keeps only the largest component (the session-4 behaviour): the second of two
+  /// touching figures then had no handedness at all, and its left and right limbs could swap.
+  double orientation_component_share = 0.1;
   ProgressCallback progress;           ///< optional progress callback
 };
 

@@ -61,6 +61,15 @@ struct SearchOptions {
   double trunk_core_share_tolerance = 2.0;
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
   double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
+  /// Path-length test: two features joined by a path on one shape must be joined by one on the
+  /// other. Paths do not cross weak connecters, so this keeps every matched sub-skeleton of one
+  /// shape inside one sub-skeleton of the other: the second of two touching figures, cut off by
+  /// the weak connecter at their hands, cannot lend a hand to the first. Off: pairs whose path
+  /// exists on one side only are skipped (they pass). Default on since session 5: over the
+  /// harness (2 translated copies) only composite-two changes, from 8 matches with 1 on the
+  /// second figure to 7 with none, and its search from the 300 000-node budget (111 ms) to
+  /// 24–27k nodes (3 ms).
+  bool part_consistency = true;
   /// ε_RD; default 2.5. Measured over 4 translated copies of every harness pair (thesis strict,
   /// mean over categories): 1.5 → 0.704, 2.5 → 0.746 (armadillo 0.50 → 1.00, ant 0.51 → 0.59).
   double rotation_distortion_tolerance = 2.5;
