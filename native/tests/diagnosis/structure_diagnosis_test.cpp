@@ -191,3 +191,73 @@ TEST(StructureDiagnosisTest, joint_edge_does_not_make_a_core_node) {
   EXPECT_EQ(std::count(st.core_nodes.begin(), st.core_nodes.end(), mid), 0);
   EXPECT_EQ(std::count(st.core_nodes.begin(), st.core_nodes.end(), t.c1), 1);
 }
+
+namespace {
+
+// Hand-made ant-like skeleton: a body chain of junctions j0–j1–j2–j3 along x, each with a leg on
+// either side; with `middle`, a junction m with a side branch sits between j1 and j2.
+// The symmetry axes are {j0, j1} and {j2, j3}: the axis broke at the link between them.
+struct BrokenAxis {
+  Skeleton s;
+  SymmetryInfo sym;
+  explicit BrokenAxis(bool middle) {
+    std::vector<Eigen::RowVector3d> P;
+    for (int j = 0; j < 4; ++j) P.push_back({double(j), 0, 0});  // 0..3 body junctions
+    for (int j = 0; j < 4; ++j) {
+      P.push_back({double(j), 1, 0});
+      P.push_back({double(j), -1, 0});
+    }  // 4..11 legs
+    s.edges = {{0, 1}, {2, 3}};
+    for (int j = 0; j < 4; ++j) {
+      s.edges.push_back({j, 4 + 2 * j});
+      s.edges.push_back({j, 5 + 2 * j});
+    }
+    if (middle) {
+      P.push_back({1.5, 0, 0});  // 12: junction between the axes
+      P.push_back({1.5, 0, 1});  // 13: its side branch
+      s.edges.push_back({1, 12});
+      s.edges.push_back({12, 2});
+      s.edges.push_back({12, 13});
+    } else {
+      s.edges.push_back({1, 2});
+    }
+    s.positions.resize(static_cast<int>(P.size()), 3);
+    for (size_t i = 0; i < P.size(); ++i) s.positions.row(static_cast<int>(i)) = P[i];
+    s.radius = Eigen::VectorXd::Constant(s.positions.rows(), 0.05);
+    normalize_skeleton(s);
+    std::vector<bool> f(s.n_nodes());
+    for (int i = 0; i < s.n_nodes(); ++i) f[i] = s.kind[i] != NodeKind::Regular;
+    sym.links = skeleton_links(s, f);
+    sym.axes = {{0, 1}, {2, 3}};
+    sym.partner.assign(s.n_nodes(), -1);
+    sym.symmetry_core.assign(s.n_nodes(), -1);
+    sym.group_of.assign(s.n_nodes(), -1);
+    sym.symmetry_found = true;
+  }
+};
+
+}  // namespace
+
+TEST(StructureDiagnosisTest, axes_joined_by_one_link_scope_together) {
+  DiagnosisOptions joined, thesis;
+  joined.join_adjacent_cores = true;
+  thesis.join_adjacent_cores = false;
+  const BrokenAxis adjacent(false);
+  std::vector<bool> f(adjacent.s.n_nodes(), true);
+  const StructureInfo a = diagnose_structure(adjacent.s, adjacent.sym, f, joined);
+  EXPECT_TRUE(a.weak_connecters.empty());
+  EXPECT_EQ(a.n_parts, 1);
+  EXPECT_EQ(a.core_nodes.size(), 4u);
+  // Every core path still dominates its own nodes (trunk distances are per core path).
+  EXPECT_EQ(a.core_of[0], 0);
+  EXPECT_EQ(a.core_of[3], 1);
+  const StructureInfo t = diagnose_structure(adjacent.s, adjacent.sym, f, thesis);
+  EXPECT_EQ(t.weak_connecters.size(), 1u);
+  EXPECT_EQ(t.n_parts, 2);
+  // Axes joined through another junction (with a branch of its own) are not one body.
+  const BrokenAxis apart(true);
+  std::vector<bool> g(apart.s.n_nodes(), true);
+  const StructureInfo b = diagnose_structure(apart.s, apart.sym, g, joined);
+  EXPECT_EQ(b.weak_connecters.size(), 1u);
+  EXPECT_EQ(b.n_parts, 2);
+}
