@@ -81,6 +81,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "orientation_min_chirality") o.orientation_min_chirality = x;
     else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
+    else if (key == "axis_pairs_yield") o.symmetry.axis_pairs_yield = x != 0;
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;
@@ -120,6 +121,21 @@ void bind_match(py::module_& m) {
                                  if (s.partner[f] > f) v.push_back({f, s.partner[f]});
                                return v;
                              })
+      .def_property_readonly(
+          "symmetry_link_pairs",
+          [](const PreparedShape& s) {
+            std::vector<std::tuple<int, int, int, double>> v;
+            for (const auto& p : s.symmetry.link_pairs) {
+              const auto far = [&](int l, int end) {
+                const auto& L = s.symmetry.links[l];
+                return end >= 0 ? end : (L.from == p.junction ? L.to : L.from);
+              };
+              v.emplace_back(p.junction, far(p.link_a, p.end_a), far(p.link_b, p.end_b), p.score);
+            }
+            return v;
+          },
+          "every symmetric link pair of the voting as (junction node, far end of link a, far end of link b, score), "
+          "skeleton node ids")
       .def_property_readonly("weak_connecters", [](const PreparedShape& s) { return s.structure.weak_connecters; })
       .def_property_readonly("core_paths", [](const PreparedShape& s) { return s.structure.core_paths; },
                              "symmetry axes / core paths as skeleton node sequences")

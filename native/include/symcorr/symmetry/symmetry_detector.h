@@ -50,6 +50,10 @@ struct SymmetryOptions {
   double pair_threshold = 0.6;         ///< minimum covered fraction of the longer link for a symmetric link pair; default 0.6
   double axis_threshold = 0.5;         ///< minimum vote of a central link to become (part of) an axis; default 0.5
   int max_recursion = 3;               ///< depth of pairing below symmetric junction pairs; default 3
+  /// A symmetric link pair whose far ends are both junctions with symmetric pairs of their own
+  /// (two segments of a body axis) is dropped at a junction that also has a disjoint pair that
+  /// is not of that kind (a limb pair). Default off.
+  bool axis_pairs_yield = false;
   bool axes_avoid_paired_links = true;  ///< links of a junction's strongest symmetric pair never become axis links
                                        ///< (an arm between the hand and the shoulders); default on since session 3
                                        ///< (docs/engine.md §2: mean thesis strict over categories 0.807 → 0.861)
