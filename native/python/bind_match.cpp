@@ -54,6 +54,9 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "spatial_references") o.search.spatial_references = static_cast<int>(x);
     else if (key == "spatial_consistent_references") o.search.spatial_consistent_references = x != 0;
     else if (key == "spatial_condition") o.search.spatial_min_condition = x;
+    else if (key == "spatial_both_directions") o.search.spatial_both_directions = x != 0;
+    else if (key == "spatial_flat_volume") o.search.spatial_flat_volume = x;
+    else if (key == "spatial_max_stress") o.search.spatial_max_stress = x;
     else if (key == "orientation_max_disagreement") o.search.orientation_max_disagreement = x;
     else if (key == "part_share") o.search.part_share_tolerance = x;
     else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
@@ -82,6 +85,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
     else if (key == "axis_pairs_yield") o.symmetry.axis_pairs_yield = x != 0;
+    else if (key == "axis_links_join_symmetric_junctions") o.symmetry.axis_links_join_symmetric_junctions = x != 0;
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;
@@ -166,6 +170,8 @@ void bind_match(py::module_& m) {
           "handedness of the feature triple (a, b, c) used by the orientation test (0 when not an orientation triple)")
       .def_property_readonly("embedding_positions", [](const PreparedShape& s) { return s.embedding.positions; },
                              "#N x 3 least-squares MDS positions of the skeleton nodes (per sub-skeleton)")
+      .def_property_readonly("embedding_stress", [](const PreparedShape& s) { return s.embedding.part_normalized_stress; },
+                             "#parts normalized SMACOF stress of each sub-skeleton's embedding")
       .def_property_readonly("embedding_part", [](const PreparedShape& s) { return s.embedding.part; },
                              "#N MDS part (sub-skeleton) of each skeleton node")
       .def_readonly("centricity", &PreparedShape::centricity, "#F normalized centricity (eq. 3.1)")

@@ -175,9 +175,24 @@ double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y,
   return ok ? polar_distortion(A) : 0.0;
 }
 
+// |det[a, b, c]| / (|a| |b| |c|), in [0, 1]: 1 for orthogonal vectors, 0 for coplanar ones.
+double normalized_volume(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const double n = a.norm() * b.norm() * c.norm();
+  return n > 0 ? std::abs(a.dot(b.cross(c))) / n : 0.0;
+}
+
 bool test_spatial(const SearchContext& c, int p, int q) {
   const int np = c.P.features[p].node, nq = c.Q.features[q].node;
   const int part_p = c.P.embedding.part[np], part_q = c.Q.embedding.part[nq];
+  // An embedding that could not be made nearly isometric (many long thin branches folded onto
+  // each other: ants, octopuses) says nothing reliable about the configuration.
+  if (c.opt.spatial_max_stress > 0) {
+    const auto& sp = c.P.embedding.part_normalized_stress;
+    const auto& sq = c.Q.embedding.part_normalized_stress;
+    if ((part_p < static_cast<int>(sp.size()) && sp[part_p] > c.opt.spatial_max_stress) ||
+        (part_q < static_cast<int>(sq.size()) && sq[part_q] > c.opt.spatial_max_stress))
+      return true;
+  }
   // Reference feature pairs, in order: the symmetric partners and the core nodes (thesis mode),
   // then the matches from the latest back; each used once, in the same MDS part on both sides, at
   // most `spatial_references` of them.
@@ -217,11 +232,28 @@ bool test_spatial(const SearchContext& c, int p, int q) {
     }
     if (cols < 3) return true;  // not enough structure yet
     bool ok1 = false, ok2 = false;
-    const Eigen::Matrix3d A_pq = spatial_map(X.leftCols(cols), Y.leftCols(cols), c.opt.spatial_min_condition, ok1);
-    const Eigen::Matrix3d A_qp = spatial_map(Y.leftCols(cols), X.leftCols(cols), c.opt.spatial_min_condition, ok2);
-    if (!ok1 || !ok2) return true;
     const double tol = c.opt.rotation_distortion_tolerance;
-    return polar_distortion_at_most(A_pq, tol) && polar_distortion_at_most(A_qp, tol);
+    // With `spatial_flat_volume`, a nearly flat frame (four feet on one ground plane) cannot be
+    // inverted reliably: only the map *from* the other frame is checked.
+    bool forward = true, backward = c.opt.spatial_both_directions;
+    if (c.opt.spatial_flat_volume > 0 && cols == 3) {
+      const bool flat_p = normalized_volume(X.col(0), X.col(1), X.col(2)) < c.opt.spatial_flat_volume;
+      const bool flat_q = normalized_volume(Y.col(0), Y.col(1), Y.col(2)) < c.opt.spatial_flat_volume;
+      if (flat_p && flat_q) return true;
+      if (flat_q) backward = false;
+      if (flat_p) forward = false, backward = true;
+    }
+    if (forward) {
+      const Eigen::Matrix3d A_pq = spatial_map(X.leftCols(cols), Y.leftCols(cols), c.opt.spatial_min_condition, ok1);
+      if (!ok1) return true;
+      if (!polar_distortion_at_most(A_pq, tol)) return false;
+    }
+    if (backward) {
+      const Eigen::Matrix3d A_qp = spatial_map(Y.leftCols(cols), X.leftCols(cols), c.opt.spatial_min_condition, ok2);
+      if (!ok2) return true;
+      if (!polar_distortion_at_most(A_qp, tol)) return false;
+    }
+    return true;
   };
   // Up to 16 columns on the stack (the default uses 3), more on the heap.
   if (max_cols <= 16) {

@@ -111,3 +111,29 @@ TEST(ExplainCorrespondenceTest, part_consistency_keeps_a_cut_off_feature_out_of_
     EXPECT_EQ(v.failed_test, -1) << "feature " << v.source;
   }
 }
+
+TEST(ExplainCorrespondenceTest, spatial_test_is_silent_on_a_folded_embedding) {
+  // Q is P with its MDS embedding scrambled (each node moved by a large pseudo-random offset), so
+  // the spatial test rejects pairs of the identity. Marked as a folded embedding (normalized
+  // stress above `spatial_max_stress`), Q's configuration is not used and nothing fails it.
+  const PreparedShape& P = humanoid();
+  ASSERT_FALSE(P.embedding.part_normalized_stress.empty());
+  for (double s : P.embedding.part_normalized_stress) EXPECT_LT(s, SearchOptions{}.spatial_max_stress);
+  PreparedShape Q = P;
+  for (int i = 0; i < Q.embedding.positions.rows(); ++i)
+    for (int k = 0; k < 3; ++k) Q.embedding.positions(i, k) += 3.0 * std::sin(12.9898 * i + 78.233 * k);
+  std::vector<std::pair<int, int>> identity;
+  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
+  auto spatial_failures = [&](const PreparedShape& target, const SearchOptions& so) {
+    int n = 0;
+    for (const auto& v : explain_correspondence(P, target, identity, so))
+      n += v.failed_test == static_cast<int>(PruneTest::Spatial);
+    return n;
+  };
+  SearchOptions o;
+  EXPECT_GE(spatial_failures(Q, o), 1);
+  for (double& s : Q.embedding.part_normalized_stress) s = 0.5;
+  EXPECT_EQ(spatial_failures(Q, o), 0);
+  o.spatial_max_stress = 0.0;  // never silent
+  EXPECT_GE(spatial_failures(Q, o), 1);
+}

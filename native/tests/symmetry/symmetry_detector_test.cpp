@@ -157,3 +157,52 @@ TEST(SymmetryDetectorTest, with_axes_avoiding_paired_links_no_axis_runs_along_an
     for (int v : axis) EXPECT_LT(std::abs(s.positions(v, 0)), 1e-9) << "axis node " << v << " off the spine";
   EXPECT_EQ(sym.partner[hands[0]], hands[1]);
 }
+
+namespace {
+
+// An ant-like body along x: thorax junction C with a leg pair, body segments of equal length and
+// radius to a front junction F and a rear junction B, each with a leg pair, then a head / tail.
+Skeleton ant_body(int& C, int& F, int& B) {
+  GraphBuilder g;
+  C = g.node({0, 0, 0}, 0.1);
+  F = g.chain(C, {1.0, 0, 0}, 0.1);
+  B = g.chain(C, {-1.0, 0, 0}, 0.1);
+  for (int j : {C, F, B})
+    for (double side : {-1.0, 1.0}) {
+      const Eigen::RowVector3d p = g.pos[j];
+      g.chain(j, p + Eigen::RowVector3d(0, side * 0.6, 0), 0.03);
+    }
+  g.chain(F, {1.35, 0, 0}, 0.06);   // head
+  g.chain(B, {-1.5, 0, 0}, 0.05);   // tail
+  return g.build();
+}
+
+}  // namespace
+
+TEST(SymmetryDetectorTest, body_segments_yield_to_the_leg_pair_with_axis_pairs_yield) {
+  int C = -1, F = -1, B = -1;
+  const Skeleton s = ant_body(C, F, B);
+  std::vector<bool> feat(s.n_nodes());
+  for (int i = 0; i < s.n_nodes(); ++i) feat[i] = s.kind[i] != NodeKind::Regular;
+  SymmetryOptions o;
+  o.axis_pairs_yield = false;
+  const SymmetryInfo off = detect_symmetry(s, feat, o);
+  // The two body segments are as similar as the legs: at C they pair up like the legs, every
+  // link of C is paired, C becomes a single-node axis, F and B a symmetric pair, and the pairing
+  // recursion below them pairs front legs with rear legs (SHREC ant 81 before session 5).
+  EXPECT_EQ(off.partner_of(F), B);
+  ASSERT_FALSE(off.axes.empty());
+  EXPECT_EQ(off.axes[0], std::vector<int>{C});
+  o.axis_pairs_yield = true;
+  const SymmetryInfo on = detect_symmetry(s, feat, o);
+  EXPECT_LT(on.partner_of(F), 0);
+  EXPECT_LT(on.partner_of(B), 0);
+  // One axis runs through all three junctions, and each junction's legs are a pair.
+  ASSERT_EQ(on.axes.size(), 1u);
+  for (int j : {C, F, B})
+    EXPECT_NE(std::find(on.axes[0].begin(), on.axes[0].end(), j), on.axes[0].end()) << "junction " << j;
+  EXPECT_EQ(on.pairs.size(), 3u);
+  // Each pair is the two legs of one junction: both ends 0.6 from it, 1.2 apart.
+  for (const auto& p : on.pairs)
+    EXPECT_NEAR((s.positions.row(p[0]) - s.positions.row(p[1])).norm(), 1.2, 1e-9) << p[0] << " " << p[1];
+}

@@ -87,6 +87,27 @@ struct SearchOptions {
   /// 0.1 lowers the mean strict precision over the categories 0.746 → 0.658; least squares
   /// over all matches (`spatial_references` 0) 0.746 → 0.682.
   double spatial_min_condition = 0.0;
+  /// Spatial test: the distortion of both maps, source → target and target → source, must stay
+  /// within ε_RD (default on); off = the source → target map only (the thesis). Measured off
+  /// (session 5, 2 translated copies): tosca-intra 0.82 → 0.78, quadruped-cross 0.76 → 0.63,
+  /// shrec-ant 0.45 → 0.65, armadillo 0.90 → 0.80.
+  bool spatial_both_directions = true;
+  /// Spatial test with 3 references: a frame whose normalized volume |det[x1, x2, x3]| /
+  /// (|x1| |x2| |x3|) is below this is nearly flat (four feet on one ground plane) and is not
+  /// inverted: only the map from the other frame to it is checked (both flat: the test passes).
+  /// 0 = off. Default 0. Measured (session 5, 2 copies): 0.05 fixes cat0 → cat1 (the four
+  /// feet of cat1 are coplanar, so the inverse map blew up: distortion 1.33 one way, 73.7 the
+  /// other; tosca-intra 0.82 → 0.95) but lets turned or mirrored correspondences through
+  /// elsewhere (quadruped-cross 0.76 → 0.64, composite-stick 1.00 → 0.80); 0.02: 0.86 / 0.69.
+  double spatial_flat_volume = 0.0;
+  /// Spatial test: silent (passes) for features in a sub-skeleton whose MDS embedding has a
+  /// normalized stress above this on either shape; 0 = never. Default 0.01. Skeletons with many
+  /// long thin branches (8 legs and antennae of an ant, an octopus's arms) cannot be embedded in
+  /// R³ without folding branches onto each other: harness shapes' stress is 0.0146–0.0213 for the
+  /// ants and 0.018–0.031 for the octopuses, at most 0.0055 for every other shape. On a folded
+  /// embedding the rotation distortion rejects true pairs (ants, 2 translated copies: thesis
+  /// strict 0.45 → 0.89 with `SymmetryOptions::axis_pairs_yield`; 6 copies 0.47 → 0.68).
+  double spatial_max_stress = 0.01;
   double orientation_confidence = 0.25;      ///< |n·(g×g)| a triple needs to count in the orientation test; default 0.25
   /// Orientation test: ≥ 1 (default) cuts a branch when disagreeing triples outnumber agreeing ones;
   /// a value in [0, 1) cuts it when disagreements exceed that share of the decided triples

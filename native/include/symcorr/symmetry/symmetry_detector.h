@@ -52,8 +52,18 @@ struct SymmetryOptions {
   int max_recursion = 3;               ///< depth of pairing below symmetric junction pairs; default 3
   /// A symmetric link pair whose far ends are both junctions with symmetric pairs of their own
   /// (two segments of a body axis) is dropped at a junction that also has a disjoint pair that
-  /// is not of that kind (a limb pair). Default off.
-  bool axis_pairs_yield = false;
+  /// is not of that kind (a limb pair). Default on since session 5: SHREC ant 81's thorax
+  /// junction paired its two body segments (score 0.96, above its legs' 0.92), so the axis broke
+  /// into two and the pairing recursion paired front legs with rear legs (4 of its 5 pairs
+  /// wrong; with the rule its 4 pairs are the 4 leg pairs). Harness (2 translated copies) with
+  /// `SearchOptions::spatial_max_stress`: mean thesis strict over the categories 0.913 → 0.928,
+  /// shrec-ant 0.75 ± 0.35 → 0.89 ± 0.16, every other category unchanged.
+  bool axis_pairs_yield = true;
+  /// An axis link must join two junctions that both have a symmetric link pair: a junction
+  /// without one (a stub on a bent tail) ends the axis before it. Default off. Measured
+  /// (session 5, 2 copies): TOSCA cat1's axis no longer runs into its tail, most pairs gain a
+  /// match, but cat0 → cat1 stays turned and tosca-intra falls 0.82 → 0.76 (mean unchanged).
+  bool axis_links_join_symmetric_junctions = false;
   bool axes_avoid_paired_links = true;  ///< links of a junction's strongest symmetric pair never become axis links
                                        ///< (an arm between the hand and the shoulders); default on since session 3
                                        ///< (docs/engine.md §2: mean thesis strict over categories 0.807 → 0.861)
