@@ -15,6 +15,9 @@ MatchOptions MatchOptions::for_mode(MatchMode mode) {
     o.search.enabled[static_cast<int>(PruneTest::TrunkDistance)] = false;
     o.search.enabled[static_cast<int>(PruneTest::Symmetry)] = false;
     o.search.enabled[static_cast<int>(PruneTest::Orientation)] = false;
+    // The baseline stays Au et al.'s method: none of symcorr's later additions to the tests.
+    o.search.part_consistency = false;
+    o.search.spatial_max_stress = 0.0;
   }
   return o;
 }

@@ -23,7 +23,8 @@ struct MatchOptions {
   ProgressCallback progress;           ///< optional progress callback
 
   /// Defaults for `mode`: electors turns off symmetry, diagnosis, weighted votes,
-  /// trunk/symmetry/orientation tests and the SA iteration.
+  /// trunk/symmetry/orientation tests, the SA iteration, part consistency and the spatial
+  /// test's folded-embedding rule (the baseline stays Au et al. 2010).
   static MatchOptions for_mode(MatchMode mode);
 };
 

@@ -55,6 +55,8 @@ struct SearchOptions {
   double part_share_tolerance = 0.5;         ///< kind test also compares the features' sub-skeleton length shares; default 0.5
   double centricity_tolerance = 0.25;        ///< ε_C of eq. 3.1; default 0.25
   double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
+  /// ε_T for two features that both have no symmetric partner (a head, a tail); 0 = `trunk_tolerance`. Default 0.
+  double trunk_unpaired_tolerance = 0.0;
   /// The trunk test applies only when the two shapes' core shares (core-path length / skeleton
   /// length) differ by at most this relative difference; default 2 (always: the largest possible
   /// relative difference is 2).
