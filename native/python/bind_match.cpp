@@ -90,6 +90,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;
+    else if (key == "centricity_by_mean") o.centricity_by_mean = x != 0;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
     else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;
