@@ -246,17 +246,12 @@ bool test_spatial(const SearchContext& c, int p, int q) {
       if (flat_q) backward = false;
       if (flat_p) forward = false, backward = true;
     }
-    if (forward) {
-      const Eigen::Matrix3d A_pq = spatial_map(X.leftCols(cols), Y.leftCols(cols), c.opt.spatial_min_condition, ok1);
-      if (!ok1) return true;
-      if (!polar_distortion_at_most(A_pq, tol)) return false;
-    }
-    if (backward) {
-      const Eigen::Matrix3d A_qp = spatial_map(Y.leftCols(cols), X.leftCols(cols), c.opt.spatial_min_condition, ok2);
-      if (!ok2) return true;
-      if (!polar_distortion_at_most(A_qp, tol)) return false;
-    }
-    return true;
+    // A map that cannot be built (its source frame is near-singular) makes the test pass.
+    Eigen::Matrix3d A_pq, A_qp;
+    if (forward) A_pq = spatial_map(X.leftCols(cols), Y.leftCols(cols), c.opt.spatial_min_condition, ok1);
+    if (backward) A_qp = spatial_map(Y.leftCols(cols), X.leftCols(cols), c.opt.spatial_min_condition, ok2);
+    if ((forward && !ok1) || (backward && !ok2)) return true;
+    return (!forward || polar_distortion_at_most(A_pq, tol)) && (!backward || polar_distortion_at_most(A_qp, tol));
   };
   // Up to 16 columns on the stack (the default uses 3), more on the heap.
   if (max_cols <= 16) {

@@ -137,3 +137,27 @@ TEST(ExplainCorrespondenceTest, spatial_test_is_silent_on_a_folded_embedding) {
   o.spatial_max_stress = 0.0;  // never silent
   EXPECT_GE(spatial_failures(Q, o), 1);
 }
+
+TEST(ExplainCorrespondenceTest, spatial_test_passes_when_one_frame_cannot_be_inverted) {
+  // Q's MDS embedding is scrambled within a plane: every target frame of three reference vectors
+  // is singular, so the target -> source map cannot be built and the test passes whatever the
+  // source -> target map's distortion (large here).
+  const PreparedShape& P = humanoid();
+  PreparedShape Q = P;
+  for (int i = 0; i < Q.embedding.positions.rows(); ++i) {
+    for (int k = 0; k < 2; ++k) Q.embedding.positions(i, k) += 3.0 * std::sin(12.9898 * i + 78.233 * k);
+    Q.embedding.positions(i, 2) = 0.0;
+  }
+  std::vector<std::pair<int, int>> identity;
+  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
+  SearchOptions o;
+  o.rotation_distortion_tolerance = 0.5;  // strict, so that the source -> target map would fail
+  for (const auto& v : explain_correspondence(P, Q, identity, o))
+    EXPECT_NE(v.failed_test, static_cast<int>(PruneTest::Spatial)) << "feature " << v.source;
+  // Checking the source -> target map alone, the scramble is seen.
+  o.spatial_both_directions = false;
+  int failures = 0;
+  for (const auto& v : explain_correspondence(P, Q, identity, o))
+    failures += v.failed_test == static_cast<int>(PruneTest::Spatial);
+  EXPECT_GE(failures, 1);
+}
