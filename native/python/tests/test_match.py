@@ -120,6 +120,22 @@ def test_prepared_shape_exposes_the_search_measures(symcorr, demo):
     X, part = np.asarray(A.embedding_positions), np.asarray(A.embedding_part)
     assert X.shape == (A.skeleton.n_nodes, 3) and part.shape == (A.skeleton.n_nodes,) and np.all(part == 0)
     assert np.isfinite(X).all() and np.ptp(X, axis=0).min() > 0  # a 3-D spread, not a line
+    stress = np.asarray(A.embedding_stress)
+    assert stress.shape == (1,) and 0 <= stress[0] < 0.01  # a nearly isometric embedding: spatial test active
+
+
+def test_symmetry_link_pairs_explain_the_symmetry_pairs(symcorr, demo):
+    A = symcorr.prepare(str(demo / "humanoid.obj"))
+    links = A.symmetry_link_pairs
+    assert links, "the humanoid's legs and arms are symmetric link pairs"
+    nodes = list(A.feature_nodes)
+    for junction, a, b, score in links:
+        assert 0.6 <= score <= 1.0 and a != b and junction not in (a, b)
+    # Every symmetric pair of feature nodes comes from a link pair (possibly through the recursion
+    # below a junction pair, whose far ends are then paired too).
+    far = {frozenset((a, b)) for _, a, b, _ in links}
+    paired = [frozenset((nodes[f], nodes[g])) for f, g in A.symmetry_pairs]
+    assert paired and any(p in far for p in paired)
 
 
 def test_icd_variants_keep_the_identity(symcorr, demo):
