@@ -66,6 +66,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "icd_ends_only") o.search.icd_ends_only = x != 0;
     else if (key == "min_vote_share") o.sa.min_vote_share = x;
     else if (key == "sa_iterations") o.sa.max_iterations = static_cast<int>(x);
+    else if (key == "sa_vote_weight") o.sa.vote_weight = x;
     else throw InvalidInputError("unknown tolerance '" + key + "'");
   }
 }

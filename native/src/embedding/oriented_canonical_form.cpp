@@ -151,16 +151,21 @@ OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const He
 }
 
 std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& mesh, const HeatMethodSolver& heat,
-                                                            const CanonicalFormOptions& o, double min_area_share) {
+                                                            const CanonicalFormOptions& o, double min_area_share,
+                                                            const std::vector<int>& points) {
   const FaceComponents comps = face_components(mesh);
   const Eigen::VectorXd fa = face_areas(mesh);
   const std::vector<double> area = component_areas(mesh, comps, fa);
+  std::vector<int> held(area.size(), 0);
+  for (int v : points)
+    if (v >= 0 && v < mesh.n_vertices() && comps.vertex_component[v] >= 0) ++held[comps.vertex_component[v]];
   std::vector<int> order(area.size());
   for (size_t c = 0; c < order.size(); ++c) order[c] = static_cast<int>(c);
   std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return area[a] > area[b]; });
   std::vector<OrientedCanonicalForm> forms;
   for (int c : order) {
-    if (!forms.empty() && !(area[c] >= min_area_share * area[order[0]])) break;
+    if (!(area[c] >= min_area_share * area[order[0]]) && c != order[0]) break;
+    if (!points.empty() && held[c] < 3) continue;
     forms.push_back(form_of_component(mesh, heat, o, comps, fa, c));
   }
   return forms;

@@ -356,7 +356,9 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     std::vector<OrientedCanonicalForm> forms;
     std::vector<int> form_of(mesh.n_vertices(), -1);
     if (canonical && S.oriented) {
-      forms = oriented_canonical_forms(mesh, heat, opt.canonical_form, opt.orientation_component_share);
+      std::vector<int> points;
+      for (int f : ends) points.push_back(S.features[f].surface_vertex);
+      forms = oriented_canonical_forms(mesh, heat, opt.canonical_form, opt.orientation_component_share, points);
       for (size_t k = 0; k < forms.size(); ++k) {
         for (int v = 0; v < mesh.n_vertices(); ++v)
           if (forms[k].in_component[v]) form_of[v] = static_cast<int>(k);

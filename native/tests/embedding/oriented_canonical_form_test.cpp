@@ -149,4 +149,10 @@ TEST(OrientedCanonicalFormTest, every_large_component_gets_its_own_frame) {
   EXPECT_GE(same, decided - decided / 50);
   // The single-form call is the largest component's form; the share limit can keep only it.
   EXPECT_EQ(oriented_canonical_forms(all, heat, {}, 2.0).size(), 1u);
+  // Given points, only components holding three of them get a form.
+  const std::vector<int> in_second = {n + 1, n + 2, n + 3, 0, 1};  // three on the copy, two on the first
+  const auto only = oriented_canonical_forms(all, heat, {}, 0.1, in_second);
+  ASSERT_EQ(only.size(), 1u);
+  EXPECT_TRUE(only[0].in_component[n + 1]);
+  EXPECT_FALSE(only[0].in_component[0]);
 }

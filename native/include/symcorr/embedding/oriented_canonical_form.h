@@ -73,9 +73,13 @@ OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const He
 /// `oriented_canonical_form` returns). Two figures that only touch (a composite of separate
 /// meshes) each get their own frame: in the largest component's form the other's vertices all sit
 /// at its centroid, so their chirality is 0 and the orientation test is silent there.
+/// With `points` given, only components holding at least three of those vertices get a form (a
+/// triple of them can only be decided there; a mesh of many equal pieces then costs no more than
+/// its pieces with features).
 std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& mesh, const HeatMethodSolver& heat,
                                                             const CanonicalFormOptions& options = {},
-                                                            double min_area_share = 0.1);
+                                                            double min_area_share = 0.1,
+                                                            const std::vector<int>& points = {});
 
 /// Chirality of three embedded points: det[y_a − o, y_b − o, y_c − o] / (|y_a − o| |y_b − o| |y_c − o|)
 /// in [−1, 1] (0 when a point coincides with the centroid).
