@@ -24,7 +24,7 @@ struct MatchOptions {
 
   /// Defaults for `mode`: electors turns off symmetry, diagnosis, weighted votes,
   /// trunk/symmetry/orientation tests, the SA iteration, part consistency and the spatial
-  /// test's folded-embedding rule (the baseline stays Au et al. 2010).
+  /// test's folded-embedding rule and its five references (the baseline stays Au et al. 2010).
   static MatchOptions for_mode(MatchMode mode);
 };
 

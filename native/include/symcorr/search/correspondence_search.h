@@ -77,8 +77,16 @@ struct SearchOptions {
   double rotation_distortion_tolerance = 2.5;
   /// Spatial test: reference vectors of the map A (symmetric partner, core node, then the latest
   /// matches, each pair once); 3 = the thesis (A = Y X⁻¹), more = least squares, 0 = every
-  /// match in the same sub-skeleton. Default 3.
-  int spatial_references = 3;
+  /// match in the same sub-skeleton. Default 5 since session 5 (electors mode: 3). With 3, a
+  /// frame of three vectors is often nearly flat (cat1's front feet, front junction and a hind
+  /// foot: normalized volume 0.015) and its inverse map rejects true pairs; two more vectors
+  /// make the least-squares map well determined. Measured over 4 translated copies (thesis
+  /// strict): armadillo 0.90 → 1.00 (recall 0.67 → 0.83), human-cross 0.97 → 0.99, horse0 → horse5,
+  /// dog0 → dog1, wolf0 → horse0 and 381 → dog0 up on every copy, wolf0 → wolf1 1.00 → 0.91; the
+  /// 180° turn of cat0 stays a coin flip (its pairs right on 2 copies of 4 either way):
+  /// tosca-intra 0.88 → 0.87, quadruped-cross 0.71 → 0.67; mean over the categories 0.900 → 0.908.
+  /// 6 and 8 give the same as 5 (2 copies).
+  int spatial_references = 5;
   /// Spatial test: the symmetric-partner and core vectors are used only when the current partial
   /// correspondence does not contradict them (the two partners/cores matched to each other, or
   /// both unmatched); default false (thesis: always used).
