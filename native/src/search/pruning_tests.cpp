@@ -23,6 +23,8 @@ bool test_centricity(const SearchContext& c, int p, int q) {
 bool test_trunk_distance(const SearchContext& c, int p, int q) {
   const double a = c.P.trunk[p], b = c.Q.trunk[q];
   if (!std::isfinite(a) || !std::isfinite(b)) return true;  // no dominating core on one side
+  // Axes broken differently (one core path here, two there) make trunk distances incomparable.
+  if (c.opt.trunk_same_core_count && c.P.structure.core_paths.size() != c.Q.structure.core_paths.size()) return true;
   // Cores of very different extent (one shape's symmetry axis covers the spine, the other's only
   // the shoulders) make trunk distances incomparable.
   if (!std::isfinite(c.P.core_share) || !std::isfinite(c.Q.core_share) ||

@@ -161,3 +161,28 @@ TEST(ExplainCorrespondenceTest, spatial_test_passes_when_one_frame_cannot_be_inv
     failures += v.failed_test == static_cast<int>(PruneTest::Spatial);
   EXPECT_GE(failures, 1);
 }
+
+TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_differently_broken_axes) {
+  // Q is P with its trunk distances rescaled (the trunk test rejects pairs of the identity) and
+  // one more core path: its axis broke in two. Trunk distances are then measured to different
+  // cores on the two shapes, and with `trunk_same_core_count` the test no longer applies.
+  const PreparedShape& P = humanoid();
+  ASSERT_FALSE(P.structure.core_paths.empty());
+  PreparedShape Q = P;
+  for (double& t : Q.trunk)
+    if (std::isfinite(t) && t > 0) t = std::min(1.0, 3.0 * t + 0.5);
+  std::vector<std::pair<int, int>> identity;
+  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
+  auto trunk_failures = [&](const SearchOptions& so) {
+    int n = 0;
+    for (const auto& v : explain_correspondence(P, Q, identity, so))
+      n += v.failed_test == static_cast<int>(PruneTest::TrunkDistance);
+    return n;
+  };
+  SearchOptions o;
+  EXPECT_GE(trunk_failures(o), 1);  // same number of core paths: the test applies
+  Q.structure.core_paths.push_back({Q.structure.core_paths[0].front()});
+  EXPECT_EQ(trunk_failures(o), 0);
+  o.trunk_same_core_count = false;
+  EXPECT_GE(trunk_failures(o), 1);
+}

@@ -61,6 +61,13 @@ struct SearchOptions {
   /// length) differ by at most this relative difference; default 2 (always: the largest possible
   /// relative difference is 2).
   double trunk_core_share_tolerance = 2.0;
+  /// The trunk test applies only when both shapes have as many core paths (symmetry axes): an
+  /// axis broken in two on one shape only (SHREC ant 84, copy 2: axes {0, 12} and {1, 11} against
+  /// one axis on 83) measures trunk distances to other cores, and the test rejected 9 of 11 true
+  /// pairs. Default on since session 5: over 4 translated copies shrec-ant 0.65 → 0.77 strict,
+  /// human-cross recall 0.87 → 0.94 at the same precision (michael0 pairs gain 3–6 matches), no
+  /// pair worse.
+  bool trunk_same_core_count = true;
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
   double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
   /// Path-length test: two features joined by a path on one shape must be joined by one on the
