@@ -3,16 +3,10 @@
 #include <algorithm>
 #include <numeric>
 
+#include "symcorr/core/disjoint_sets.h"
+
 namespace symcorr {
 namespace {
-
-int find_root(std::vector<int>& parent, int x) {
-  while (parent[x] != x) {
-    parent[x] = parent[parent[x]];
-    x = parent[x];
-  }
-  return x;
-}
 
 bool kept(const std::vector<bool>& keep, int f) { return keep.empty() || keep[f]; }
 
@@ -20,15 +14,10 @@ bool kept(const std::vector<bool>& keep, int f) { return keep.empty() || keep[f]
 
 FaceComponents face_components(const TriangleMesh& mesh, const std::vector<bool>& keep) {
   const int nv = mesh.n_vertices(), nf = mesh.n_faces();
-  std::vector<int> parent(nv);
-  std::iota(parent.begin(), parent.end(), 0);
+  DisjointSets sets(nv);
   for (int f = 0; f < nf; ++f) {
     if (!kept(keep, f)) continue;
-    const int r0 = find_root(parent, mesh.F(f, 0));
-    for (int k = 1; k < 3; ++k) {
-      const int r = find_root(parent, mesh.F(f, k));
-      if (r != r0) parent[r] = r0;
-    }
+    for (int k = 1; k < 3; ++k) sets.unite(mesh.F(f, k), mesh.F(f, 0));
   }
   FaceComponents out;
   out.face_component.assign(nf, -1);
@@ -36,7 +25,7 @@ FaceComponents face_components(const TriangleMesh& mesh, const std::vector<bool>
   std::vector<int> root_id(nv, -1);
   for (int f = 0; f < nf; ++f) {
     if (!kept(keep, f)) continue;
-    const int r = find_root(parent, mesh.F(f, 0));
+    const int r = sets.find(mesh.F(f, 0));
     if (root_id[r] < 0) root_id[r] = out.count++;
     out.face_component[f] = root_id[r];
     for (int k = 0; k < 3; ++k) out.vertex_component[mesh.F(f, k)] = root_id[r];

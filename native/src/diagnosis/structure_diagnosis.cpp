@@ -7,6 +7,7 @@
 #include <queue>
 #include <set>
 
+#include "symcorr/core/disjoint_sets.h"
 #include "symcorr/geodesics/skeleton_geodesics.h"
 
 namespace symcorr {
@@ -73,19 +74,14 @@ void scope(const Skeleton& s, StructureInfo& st, const Adj& adj, const std::vect
 
 int skeleton_parts(const Skeleton& s, const std::vector<bool>& blocked, std::vector<int>& part) {
   const int n = s.n_nodes();
-  std::vector<int> uf(n);
-  std::iota(uf.begin(), uf.end(), 0);
-  auto find = [&](int x) {
-    while (uf[x] != x) x = uf[x] = uf[uf[x]];
-    return x;
-  };
+  DisjointSets sets(n);
   for (int e = 0; e < s.n_edges(); ++e)
-    if (blocked.empty() || !blocked[e]) uf[find(s.edges[e][0])] = find(s.edges[e][1]);
+    if (blocked.empty() || !blocked[e]) sets.unite(s.edges[e][0], s.edges[e][1]);
   part.assign(n, -1);
   int count = 0;
   std::vector<int> id(n, -1);
   for (int v = 0; v < n; ++v) {
-    const int r = find(v);
+    const int r = sets.find(v);
     if (id[r] < 0) id[r] = count++;
     part[v] = id[r];
   }
@@ -129,12 +125,7 @@ StructureInfo diagnose_structure(const Skeleton& s, const SymmetryInfo& sym, std
   if (o.components_scoping && n_dominating > 1) {
     // Core paths joined by a single link (junction to junction, nothing between) lie on one
     // body: the axis broke where one link fell below the axis threshold. They scope together.
-    std::vector<int> body(st.core_paths.size());
-    std::iota(body.begin(), body.end(), 0);
-    auto find = [&](int x) {
-      while (body[x] != x) x = body[x] = body[body[x]];
-      return x;
-    };
+    DisjointSets body(static_cast<int>(st.core_paths.size()));
     if (o.join_adjacent_cores) {
       std::vector<int> path_of(n, -1);
       for (size_t c = 0; c < st.core_paths.size(); ++c)
@@ -143,12 +134,12 @@ StructureInfo diagnose_structure(const Skeleton& s, const SymmetryInfo& sym, std
       for (const auto& L : sym.links) {
         if (!L.central() || L.from == L.to) continue;
         const int ca = path_of[L.from], cb = path_of[L.to];
-        if (ca >= 0 && cb >= 0 && ca != cb) body[find(ca)] = find(cb);
+        if (ca >= 0 && cb >= 0 && ca != cb) body.unite(ca, cb);
       }
     }
     for (int e = 0; e < s.n_edges(); ++e) {
       const int a = s.edges[e][0], b = s.edges[e][1];
-      if (st.weak_edge[e] || st.core_of[a] < 0 || st.core_of[b] < 0 || find(st.core_of[a]) == find(st.core_of[b]))
+      if (st.weak_edge[e] || st.core_of[a] < 0 || st.core_of[b] < 0 || body.same(st.core_of[a], st.core_of[b]))
         continue;
       mark_weak(s, st, e);
       critical.insert(a);

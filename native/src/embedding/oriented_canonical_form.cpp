@@ -141,15 +141,6 @@ OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMeth
 
 }  // namespace
 
-OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const HeatMethodSolver& heat,
-                                              const CanonicalFormOptions& o) {
-  const FaceComponents comps = face_components(mesh);
-  const Eigen::VectorXd fa = face_areas(mesh);
-  const std::vector<double> area = component_areas(mesh, comps, fa);
-  const int big = static_cast<int>(std::max_element(area.begin(), area.end()) - area.begin());
-  return form_of_component(mesh, heat, o, comps, fa, big);
-}
-
 std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& mesh, const HeatMethodSolver& heat,
                                                             const CanonicalFormOptions& o, double min_area_share,
                                                             const std::vector<int>& points) {
@@ -169,6 +160,11 @@ std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& 
     forms.push_back(form_of_component(mesh, heat, o, comps, fa, c));
   }
   return forms;
+}
+
+OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const HeatMethodSolver& heat,
+                                              const CanonicalFormOptions& o) {
+  return oriented_canonical_forms(mesh, heat, o, 2.0).front();  // a share above 1: the largest only
 }
 
 double canonical_chirality(const OrientedCanonicalForm& form, int a, int b, int c) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "openmesh_types.h"
+#include "symcorr/core/disjoint_sets.h"
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/point_index.h"
 #include "symcorr/core/topology.h"
@@ -222,17 +223,10 @@ int join_parts(Skeleton& s) {
       if (l.a >= 0) cand.emplace_back(l.d, pa, pb, l.a, l.b);
     }
   std::sort(cand.begin(), cand.end());
-  std::vector<int> uf(parts);
-  std::iota(uf.begin(), uf.end(), 0);
-  auto find = [&](int x) {
-    while (uf[x] != x) x = uf[x] = uf[uf[x]];
-    return x;
-  };
+  DisjointSets sets(parts);
   int added = 0;
   for (const auto& [d, pa, pb, a, b] : cand) {
-    const int ra = find(pa), rb = find(pb);
-    if (ra == rb) continue;
-    uf[ra] = rb;
+    if (!sets.unite(pa, pb)) continue;
     s.edges.push_back({std::min(a, b), std::max(a, b)});
     s.edge_is_joint.push_back(true);
     ++added;

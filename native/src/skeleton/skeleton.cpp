@@ -7,6 +7,7 @@
 #include <set>
 #include <sstream>
 
+#include "symcorr/core/disjoint_sets.h"
 #include "symcorr/core/exceptions.h"
 
 namespace symcorr {
@@ -74,20 +75,10 @@ void update_node_kinds(Skeleton& skel) {
 
 int skeleton_component_count(const Skeleton& skel) {
   const int n = skel.n_nodes();
-  std::vector<int> parent(n);
-  std::iota(parent.begin(), parent.end(), 0);
-  auto find = [&](int x) {
-    while (parent[x] != x) x = parent[x] = parent[parent[x]];
-    return x;
-  };
+  DisjointSets sets(n);
   int comps = n;
-  for (const auto& e : skel.edges) {
-    const int a = find(e[0]), b = find(e[1]);
-    if (a != b) {
-      parent[a] = b;
-      --comps;
-    }
-  }
+  for (const auto& e : skel.edges)
+    if (sets.unite(e[0], e[1])) --comps;
   return comps;
 }
 

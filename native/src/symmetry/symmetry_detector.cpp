@@ -7,6 +7,8 @@
 #include <numeric>
 #include <set>
 
+#include "symcorr/core/disjoint_sets.h"
+
 namespace symcorr {
 namespace {
 
@@ -210,18 +212,13 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
   }
   std::stable_sort(central.begin(), central.end(),
                    [&](int a, int b) { return info.link_score[a] > info.link_score[b]; });
-  std::vector<int> axis_degree(n, 0), uf(n);
-  std::iota(uf.begin(), uf.end(), 0);
-  auto find = [&](int x) {
-    while (uf[x] != x) x = uf[x] = uf[uf[x]];
-    return x;
-  };
+  std::vector<int> axis_degree(n, 0);
+  DisjointSets joined(n);
   std::vector<int> accepted;
   for (int l : central) {
     const auto& L = info.links[l];
     if (axis_degree[L.from] >= 2 || axis_degree[L.to] >= 2) continue;  // would branch
-    if (find(L.from) == find(L.to)) continue;                            // would close a cycle
-    uf[find(L.from)] = find(L.to);
+    if (!joined.unite(L.from, L.to)) continue;                           // would close a cycle
     ++axis_degree[L.from];
     ++axis_degree[L.to];
     accepted.push_back(l);
