@@ -27,7 +27,7 @@ const char* kHelp =
     "      --no-symmetry            disable symmetry detection (and its tests)\n"
     "      --no-diagnosis           disable the structure diagnosis\n"
     "      --disable TEST[,TEST]    switch off pruning tests: kind centricity trunk_distance path_length\n"
-    "                               path_radius topology symmetry spatial orientation bound\n"
+    "                               path_radius topology symmetry spatial orientation bound icd_bound\n"
     "      --max-tree-nodes N       search node budget (default 300000)\n"
     "      --explain                per-stage counts and timings on stdout\n"
     "      --check-pairs S:T[,S:T]  walk the search tree along this correspondence (feature ids) and\n"

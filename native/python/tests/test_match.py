@@ -68,7 +68,7 @@ def test_explain_walks_a_given_correspondence(symcorr, demo):
     swapped = [(f, (f + 1) % n) for f in range(n)]
     assert any(v["failed"] for v in symcorr.explain(A, A, swapped))
     tests = ["kind", "centricity", "trunk_distance", "path_length", "path_radius", "topology", "symmetry",
-             "spatial", "orientation", "bound"]
+             "spatial", "orientation", "bound", "icd_bound"]
     assert not any(v["failed"] for v in symcorr.explain(A, A, swapped, disable=tests))
     with pytest.raises(symcorr.Error):
         symcorr.explain(A, A, identity, tolerances={"no_such_option": 1.0})

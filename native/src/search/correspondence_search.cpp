@@ -2,16 +2,20 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <memory>
 #include <numeric>
 #include <queue>
 
 #include "pruning_tests.h"
+#include "symcorr/voting/incremental_icd.h"
 
 namespace symcorr {
 
 const char* prune_test_name(PruneTest t) {
   static const char* names[] = {"kind",     "centricity", "trunk_distance", "path_length", "path_radius",
-                                "topology", "symmetry",   "spatial",        "orientation", "bound"};
+                                "topology", "symmetry",   "spatial",        "orientation", "bound",
+                                "icd_bound"};
   const int i = static_cast<int>(t);
   return i >= 0 && i < kPruneTestCount ? names[i] : "?";
 }
@@ -50,9 +54,9 @@ struct Searcher {
   std::priority_queue<std::pair<double, int>> heap;
   std::vector<Candidate> store;
   std::vector<std::pair<int, int>> ends;  // scratch: the end-feature pairs of a leaf
-  // prefix_icd[i] = raw ICD of matched[0, i), valid for i <= valid_prefix (a new pair at position k
-  // invalidates the prefixes longer than k).
-  std::vector<double> prefix_icd{0.0};
+  // Raw ICD of matched[0, i) for i <= valid_prefix (a new pair at position k invalidates the
+  // prefixes longer than k); made when the first leaf is scored.
+  std::unique_ptr<IncrementalIcd> path_icd;
   size_t valid_prefix = 0;
 
   Searcher(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) : ctx{P, Q, o, {}, {}, {}, {}, {}} {
@@ -69,12 +73,41 @@ struct Searcher {
     static_failure.assign(static_cast<size_t>(P.n_features()) * n_q, -1);
     for (int p = 0; p < P.n_features(); ++p)
       for (int q = 0; q < n_q; ++q) static_failure[static_cast<size_t>(p) * n_q + q] = first_static_failure(p, q);
+    if (n_q <= 64) {
+      static_targets.assign(P.n_features(), 0);
+      for (int p = 0; p < P.n_features(); ++p)
+        for (int q = 0; q < n_q; ++q)
+          if (static_failure[static_cast<size_t>(p) * n_q + q] < 0) static_targets[p] |= std::uint64_t{1} << q;
+    }
   }
 
   int n_q = 0;
   std::vector<signed char> static_failure;  // #F_P × #F_Q first failing pair-local test, or -1
+  // Per source feature, the targets its pair-local tests accept (bit q); empty when #F_Q > 64.
+  std::vector<std::uint64_t> static_targets;
+  std::uint64_t used_q = 0;  // targets on the current path (bit q), with static_targets
+
+  // Upper bound on the matches of any leaf below a node at `next_level` with the current path:
+  // each remaining source feature adds at most one, and only if one of the targets its
+  // pair-local tests accept is still free.
+  int reachable_matches(int next_level) const {
+    const int k = static_cast<int>(ctx.matched.size());
+    const int m = static_cast<int>(order.size());
+    if (static_targets.empty()) return k + std::min(m - next_level, n_q - k);
+    int more = 0;
+    for (int l = next_level; l < m; ++l) more += (static_targets[order[l]] & ~used_q) != 0;
+    return k + std::min(more, n_q - k);
+  }
+
+  // Branch and bound on the number of matches: no leaf below can come within `null_slack` of
+  // the longest leaf found so far. Such leaves would be cut at their last "nothing" branch
+  // anyway; the bound cuts them where it first knows.
+  bool match_bound_cuts(int next_level) const {
+    return enabled(PruneTest::Bound) && reachable_matches(next_level) < best - ctx.opt.null_slack;
+  }
 
   bool enabled(PruneTest t) const { return ctx.opt.enabled[static_cast<int>(t)]; }
+  std::uint64_t bit(int q) const { return static_targets.empty() ? 0 : std::uint64_t{1} << q; }
 
   bool passes(int p, int q) {
     const int t = first_failure(p, q);
@@ -123,15 +156,41 @@ struct Searcher {
       return store_full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, *scored, heap.top().first)
                                          : icd_normalized(*ctx.P.ic, *ctx.Q.ic, *scored);
     }
-    // From the cached ICDs of the path's prefixes: sibling leaves share them, and each prefix's
-    // increment (the terms with its last pair) is computed at most once.
     const size_t n = ctx.matched.size();
-    if (prefix_icd.size() < n + 1) prefix_icd.resize(n + 1, 0.0);
-    for (size_t i = valid_prefix; i < n; ++i)
-      prefix_icd[i + 1] = prefix_icd[i] + icd_increment(*ctx.P.ic, *ctx.Q.ic, ctx.matched.data(), i, ctx.matched[i]);
+    const double terms = quadruples(n);
+    return terms > 0 ? raw_prefix_icd() / terms : 0.0;
+  }
+
+  // Raw ICD of the current path from the cached ICDs of its prefixes: sibling leaves share them,
+  // and each prefix's increment (the terms with its last pair) is computed at most once.
+  double raw_prefix_icd() {
+    if (!path_icd) path_icd = std::make_unique<IncrementalIcd>(*ctx.P.ic, *ctx.Q.ic);
+    const size_t n = ctx.matched.size();
+    // valid_prefix may exceed n after "nothing" branches: the path then ends with stale pairs.
+    path_icd->truncate(std::min(valid_prefix, n));
+    for (size_t i = path_icd->size(); i < n; ++i) path_icd->push(ctx.matched[i]);
     valid_prefix = n;
+    res.stats.icd_terms = path_icd->terms();
+    return path_icd->raw();
+  }
+
+  // Number of ICD terms of a path with n pairs (the normalization of the ICD).
+  double quadruples(size_t n) const {
     const double per_side = ctx.P.ic->options().include_degenerate ? double(n) * n : double(n) * (n - 1.0);
-    return per_side > 0 ? prefix_icd[n] / (per_side * per_side) : 0.0;
+    return per_side * per_side;
+  }
+
+  // Branch and bound on the ICD, once the candidate store is full: every leaf below the current
+  // path holds its pairs, so its raw ICD is at least the path's (the terms are non-negative), and
+  // it has at most `reachable_matches` pairs, so its normalized ICD is at least raw / quadruples(that).
+  // When that bound is not below the worst kept ICD no leaf below can enter the store.
+  bool icd_bound_cuts(int next_level) {
+    if (!enabled(PruneTest::IcdBound) || ctx.opt.icd_ends_only || heap.empty() ||
+        static_cast<int>(store.size()) < ctx.opt.max_candidates)
+      return false;
+    const double terms = quadruples(static_cast<size_t>(reachable_matches(next_level)));
+    if (!(terms > 0)) return false;
+    return raw_prefix_icd() / terms >= heap.top().first;
   }
 
   void leaf() {
@@ -165,24 +224,29 @@ struct Searcher {
       return;
     }
     const int p = order[level];
-    const int remaining = m - level;
-    const int k = static_cast<int>(ctx.matched.size());
     for (int q = 0; q < ctx.Q.n_features(); ++q) {
       if (ctx.match_of_q[q] >= 0) continue;
       if (!passes(p, q)) continue;
       ctx.match_of_p[p] = q;
       ctx.match_of_q[q] = p;
+      used_q ^= bit(q);
       valid_prefix = std::min(valid_prefix, ctx.matched.size());
       ctx.matched.push_back({p, q});
-      dfs(level + 1);
+      if (match_bound_cuts(level + 1))
+        ++res.stats.pruned[static_cast<int>(PruneTest::Bound)];
+      else if (icd_bound_cuts(level + 1))
+        ++res.stats.pruned[static_cast<int>(PruneTest::IcdBound)];
+      else
+        dfs(level + 1);
       ctx.matched.pop_back();
+      used_q ^= bit(q);
       ctx.match_of_p[p] = -1;
       ctx.match_of_q[q] = -1;
       if (res.stats.budget_hit) return;
     }
     // Match p to nothing.
     if (!ctx.opt.partial) return;
-    if (enabled(PruneTest::Bound) && k + remaining - 1 < best - ctx.opt.null_slack) {
+    if (match_bound_cuts(level + 1)) {
       ++res.stats.pruned[static_cast<int>(PruneTest::Bound)];
       return;
     }

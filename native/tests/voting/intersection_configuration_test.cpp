@@ -21,6 +21,7 @@
 #include "symcorr/io/read_mesh.h"
 #include "symcorr/shapes/primitives.h"
 #include "symcorr/shapes/procedural.h"
+#include "symcorr/voting/incremental_icd.h"
 #include "symcorr/voting/intersection_configuration.h"
 
 namespace symcorr {
@@ -565,6 +566,51 @@ TEST(IntersectionConfigurationTest, tosca_pose_pair_landmarks_prefer_true_matche
   EXPECT_GT(leg_body, 1.3 * truth);
   EXPECT_GT(head_tail, 1.8 * truth);
   EXPECT_GE(top1, 18);
+}
+
+TEST(IncrementalIcdTest, pushes_are_the_increments_and_truncation_restores_prefixes) {
+  const Shape& a = rest();
+  const Shape& b = posed();
+  for (bool degenerate : {true, false}) {
+    ICOptions o;
+    o.include_degenerate = degenerate;
+    const IntersectionConfiguration ia(a.mesh, a.D, o), ib(b.mesh, b.D, o);
+    IncrementalIcd icd(ia, ib);
+    EXPECT_EQ(icd.size(), 0u);
+    EXPECT_EQ(icd.raw(), 0.0);
+    // A search-like walk: grow, cut back, grow another way; every push must be the increment
+    // of the current path, bit for bit, and raw() the ICD of the path.
+    std::mt19937 rng(7);
+    Matches path;
+    for (int step = 0; step < 60; ++step) {
+      if (path.size() >= 3 && rng() % 3 == 0) {
+        const std::size_t keep = rng() % path.size();
+        path.resize(keep);
+        icd.truncate(keep);
+      }
+      const std::pair<int, int> next(static_cast<int>(rng() % kNumLabels), static_cast<int>(rng() % kNumLabels));
+      const double expected = icd_increment(ia, ib, path, next);
+      EXPECT_EQ(icd.push(next), expected) << "step " << step;
+      path.push_back(next);
+      ASSERT_EQ(icd.size(), path.size());
+      const double full = intersection_configuration_distance(ia, ib, path);
+      EXPECT_NEAR(icd.raw(), full, 1e-12 * std::max(1.0, full)) << "step " << step;
+      EXPECT_NEAR(icd.raw(path.size() - 1), intersection_configuration_distance(ia, ib, Matches(path.begin(), path.end() - 1)),
+                  1e-12 * std::max(1.0, full));
+    }
+    EXPECT_GT(icd.terms(), 0);
+    icd.truncate(100);  // longer than the path: no effect
+    EXPECT_EQ(icd.size(), path.size());
+    icd.truncate(0);
+    EXPECT_EQ(icd.raw(), 0.0);
+    EXPECT_THROW(icd.push({kNumLabels, 0}), InvalidInputError);
+    EXPECT_THROW(icd.push({0, -1}), InvalidInputError);
+    EXPECT_EQ(icd.size(), 0u);  // a rejected push leaves the path as it was
+  }
+  ICOptions other;
+  other.sigma_ratio *= 2.0;
+  const IntersectionConfiguration ia(a.mesh, a.D), ib(b.mesh, b.D, other);
+  EXPECT_THROW(IncrementalIcd(ia, ib), InvalidInputError);
 }
 
 }  // namespace

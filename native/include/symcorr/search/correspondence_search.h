@@ -41,6 +41,7 @@ enum class PruneTest : int {
   Spatial,           ///< rotation distortion of the MDS configuration
   Orientation,       ///< handedness of matched triples on the surfaces (beyond the thesis)
   Bound,             ///< branch and bound on the number of matches
+  IcdBound,          ///< branch and bound on the ICD: the branch cannot beat the worst kept leaf
   Count
 };
 constexpr int kPruneTestCount = static_cast<int>(PruneTest::Count);
@@ -132,7 +133,7 @@ struct SearchOptions {
   /// (0 = any confident disagreement rejects; meant for reliable handedness, see
   /// `PrepareOptions::orientation_centre_width`).
   double orientation_max_disagreement = 1.0;
-  std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true}};
+  std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true, true}};
                                              ///< per-test switch (index = PruneTest)
   long long max_tree_nodes = 300000;         ///< node budget; the search stops and reports when hit
   int max_candidates = 4000;                 ///< keep at most this many leaves (lowest ICD first)
@@ -161,6 +162,7 @@ struct SearchStats {
   long long visited = 0;                           ///< tree nodes expanded
   std::array<long long, kPruneTestCount> pruned{}; ///< branches cut by each test
   long long leaves = 0;                            ///< complete paths reached
+  long long icd_terms = 0;                         ///< ICD table look-up pairs summed (the search's main cost)
   bool budget_hit = false;                         ///< stopped by `max_tree_nodes`
   int best_matches = 0;                            ///< largest match count of a leaf
 };
