@@ -61,7 +61,7 @@ double coverage(const Skeleton& s, const SkeletonLink& x, const SkeletonLink& y,
       gap_start = -1.0;
       covered = ta;
     } else {
-      if (gap_start < 0) gap_start = covered;
+      if (gap_start < 0) gap_start = o.gap_from_junction_ball ? std::max(covered, junction_radius) : covered;
       if (ta - gap_start > max_gap) break;
     }
   }

@@ -180,10 +180,10 @@ TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_differently_broken
     return n;
   };
   SearchOptions o;
-  o.trunk_same_core_count = true;
+  EXPECT_TRUE(o.trunk_same_core_count);  // the default
   EXPECT_GE(trunk_failures(o), 1);  // same number of core paths: the test applies
   Q.structure.core_paths.push_back({Q.structure.core_paths[0].front()});
   EXPECT_EQ(trunk_failures(o), 0);
-  o.trunk_same_core_count = false;  // the default
+  o.trunk_same_core_count = false;
   EXPECT_GE(trunk_failures(o), 1);
 }

@@ -65,11 +65,12 @@ struct SearchOptions {
   /// The trunk test applies only when both shapes have as many core paths (symmetry axes): an
   /// axis broken in two on one shape only (SHREC ant 84, copy 2: axes {0, 12} and {1, 11} against
   /// one axis on 83) measures trunk distances to other cores, and the test rejected 9 of 11 true
-  /// pairs. Default off: over 4 translated copies it gives shrec-ant 0.65 → 0.77 strict and
+  /// pairs. Default on since session 6: over 4 translated copies shrec-ant 0.65 → 0.77 strict and
   /// human-cross recall 0.87 → 0.94 at the same precision (michael0 pairs gain 3–6 matches), no
-  /// pair worse, but the ants' search trees grow (SHREC 81 → 82, copy 2: 245k nodes, 128 ms, over
-  /// the 100 ms target; 38 % of it in `icd_increment`). Turn it on once the leaf ICD is cheaper.
-  bool trunk_same_core_count = false;
+  /// pair worse. It makes the ants' trees larger: SHREC 81 → 82 (copy 2) searches 219k nodes in
+  /// ~105–117 ms, the only harness match over 100 ms (session 5: 245k nodes, 128 ms before the
+  /// tighter match-count bound and `IncrementalIcd`).
+  bool trunk_same_core_count = true;
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
   double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
   /// Path-length test: two features joined by a path on one shape must be joined by one on the
