@@ -234,6 +234,53 @@ def test_links_have_one_edge_per_match_at_world_positions(addon):
     assert len(links.symcorr_links) == len(result["matches"])
 
 
+def _evaluated_points(obj):
+    import bpy
+
+    ev = obj.evaluated_get(bpy.context.evaluated_depsgraph_get())
+    return np.array([v.co[:] for v in ev.data.vertices])
+
+
+def test_links_follow_the_objects_after_drawing(addon):
+    import bpy
+
+    a, b = _match_pair(translate=True)
+    links = bpy.data.objects["A→B links"]
+    tubes = bpy.data.objects["A→B links.tubes"]
+    nodes = bpy.data.objects["A→B nodes"]
+    before = {o.name: _evaluated_points(o) for o in (links, tubes, nodes)}
+    assert np.allclose(before[links.name], np.array([v.co[:] for v in links.data.vertices]), atol=1e-6)
+    # Move and turn the target: the target ends follow its transform, the source ends stay.
+    old = np.array(b.matrix_world)
+    b.location = (b.location[0] + 2.0, b.location[1] - 1.0, b.location[2] + 0.5)
+    b.rotation_euler = (0.4, 0.1, 1.2)
+    bpy.context.view_layer.update()
+    change = np.array(b.matrix_world) @ np.linalg.inv(old)
+
+    def moved(P):
+        return P @ change[:3, :3].T + change[:3, 3]
+
+    after = _evaluated_points(links)
+    assert np.allclose(after[0::2], before[links.name][0::2], atol=1e-5)
+    assert np.allclose(after[1::2], moved(before[links.name][1::2]), atol=1e-4)
+    result = json.loads(b["symcorr_match"])
+    T = result["target"]["feature_nodes"]
+    for k, m in enumerate(result["matches"]):
+        assert np.allclose(after[2 * k + 1], world(b, T[m["target"]]["position"]), atol=1e-4)
+    # Tubes and spheres: every vertex either stays (source side) or moves with the target.
+    for obj in (tubes, nodes):
+        P0, P1 = before[obj.name], _evaluated_points(obj)
+        stayed = np.all(np.abs(P1 - P0) < 1e-5, axis=1)
+        followed = np.all(np.abs(P1 - moved(P0)) < 1e-4, axis=1)
+        assert np.all(stayed | followed), obj.name
+        assert stayed.any() and followed.any(), obj.name
+    # Moving the source moves the other ends.
+    a.location = (a.location[0] - 3.0, a.location[1], a.location[2])
+    bpy.context.view_layer.update()
+    again = _evaluated_points(links)
+    assert np.allclose(again[0::2], before[links.name][0::2] + np.array([-3.0, 0.0, 0.0]), atol=1e-4)
+
+
 def test_object_transforms_do_not_change_the_result(addon):
     import bpy
 

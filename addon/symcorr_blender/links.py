@@ -7,6 +7,13 @@ per-vertex colour (one hue per link). Children: ``… links.tubes`` (the same
 segments as thin tubes, so they render) and ``… nodes`` (a sphere on each matched
 node in the link's hue, grey spheres on unmatched feature nodes); optional text
 labels. Re-drawing replaces all of them.
+
+The drawn geometry follows the two objects: the vertices at the source end of
+every link, tube and sphere are in the vertex group ``symcorr source`` with a Hook
+modifier to the source object, the others in ``symcorr target`` hooked to the
+target, bound at draw time. Moving, rotating or scaling either object afterwards
+moves its ends of the links (the mesh data keeps the draw-time world positions;
+the evaluated mesh follows).
 """
 import json
 
@@ -53,6 +60,34 @@ def remove_links(source, target):
     display.remove_objects(lambda o: o.name == name or o.get("symcorr_links_of") == name)
 
 
+def follow_objects(obj, source, target, on_source):
+    """Hook the vertices of ``obj`` flagged in ``on_source`` to ``source`` and the others to
+    ``target`` (``obj`` must have the identity world matrix, its vertices in world space)."""
+    on_source = np.asarray(on_source, dtype=bool)
+    for name, holder, flags in (("symcorr source", source, on_source), ("symcorr target", target, ~on_source)):
+        idx = np.flatnonzero(flags).tolist()
+        if not idx or holder is None:
+            continue
+        group = obj.vertex_groups.new(name=name)
+        group.add(idx, 1.0, 'REPLACE')
+        hook = obj.modifiers.new(name, 'HOOK')
+        hook.object = holder
+        hook.vertex_group = name
+        hook.falloff_type = 'NONE'
+        # Identity at draw time: the hook applies holder.matrix_world · matrix_inverse.
+        hook.matrix_inverse = holder.matrix_world.inverted()
+
+
+def _nearest_is_source(V, sp, tp):
+    """Per vertex of ``V``: whether its nearest link end is a source end."""
+    V = np.asarray(V, dtype=float).reshape(-1, 3)
+    ends = np.vstack([np.asarray(sp, dtype=float).reshape(-1, 3), np.asarray(tp, dtype=float).reshape(-1, 3)])
+    if len(V) == 0 or len(ends) == 0:
+        return np.zeros(len(V), dtype=bool)
+    d = ((V[:, None, :] - ends[None, :, :]) ** 2).sum(axis=2)
+    return d.argmin(axis=1) < len(np.asarray(sp).reshape(-1, 3))
+
+
 def draw_links(context, source, target, result, labels=False):
     """Create (or replace) the links object of ``result``; returns it."""
     import bpy
@@ -92,28 +127,37 @@ def draw_links(context, source, target, result, labels=False):
         item.source_position = sp[i]
         item.target_position = tp[i]
     obj.symcorr_active_link = -1
+    follow_objects(obj, source, target, np.arange(2 * k) % 2 == 0)
 
     size = max(display.object_size(source), display.object_size(target))
-    tube = display.coloured_object(f"{name}.tubes", *display.tubes(np.stack([sp, tp], axis=1), 0.006 * size, colours),
-                                   coll, "links_display", parent=obj)
+    TV, TF, TC = display.tubes(np.stack([sp, tp], axis=1), 0.006 * size, colours)
+    tube = display.coloured_object(f"{name}.tubes", TV, TF, TC, coll, "links_display", parent=obj)
     tube["symcorr_links_of"] = name
     tube.show_in_front = True
+    follow_objects(tube, source, target, _nearest_is_source(TV, sp, tp))
 
     matched_s = {m["source"] for m in matches}
     matched_t = {m["target"] for m in matches}
     other_s = [f["position"] for f in S if f["id"] not in matched_s]
     other_t = [f["position"] for f in T if f["id"] not in matched_t]
-    parts = [display.spheres(np.vstack([sp, tp]), 0.016 * size, np.vstack([colours, colours]))] if k else []
+    parts, sides = [], []
+    if k:
+        parts.append(display.spheres(np.vstack([sp, tp]), 0.016 * size, np.vstack([colours, colours])))
+        sides.append(np.repeat(np.arange(2 * k) < k, len(parts[-1][0]) // (2 * k)))
     if other_s:
         parts.append(display.spheres(display.world_points(source, other_s), 0.009 * size,
                                      [UNMATCHED_COLOUR] * len(other_s)))
+        sides.append(np.ones(len(parts[-1][0]), dtype=bool))
     if other_t:
         parts.append(display.spheres(display.world_points(target, other_t), 0.009 * size,
                                      [UNMATCHED_COLOUR] * len(other_t)))
+        sides.append(np.zeros(len(parts[-1][0]), dtype=bool))
     nodes = display.coloured_object(f"{source.name}→{target.name} nodes", *display.concat(*parts), coll,
                                     "links_display", parent=obj)
     nodes["symcorr_links_of"] = name
     nodes.show_in_front = True
+    if sides:
+        follow_objects(nodes, source, target, np.concatenate(sides))
 
     if labels:
         for i in range(k):
