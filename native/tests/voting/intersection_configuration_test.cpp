@@ -367,13 +367,23 @@ TEST(IntersectionConfigurationTest, bounded_icd_is_exact_below_the_bound_and_abo
   EXPECT_THROW(icd_normalized_below(ia, ib, {{kNumLabels + 5, 0}}, 1.0), InvalidInputError);
 }
 
-TEST(IntersectionConfigurationTest, icd_is_the_ordered_quadruple_sum_and_increment_is_its_difference) {
-  const Shape& a = rest();
-  const Shape& b = posed();
-  for (bool degenerate : {true, false}) {
+// The tables of the rest and posed shapes with or without degenerate terms.
+struct RestPosedTables {
+  static ICOptions options(bool degenerate) {
     ICOptions o;
     o.include_degenerate = degenerate;
-    const IntersectionConfiguration ia(a.mesh, a.D, o), ib(b.mesh, b.D, o);
+    return o;
+  }
+  explicit RestPosedTables(bool degenerate)
+      : rest_table(rest().mesh, rest().D, options(degenerate)), posed_table(posed().mesh, posed().D, options(degenerate)) {}
+  IntersectionConfiguration rest_table, posed_table;
+};
+
+TEST(IntersectionConfigurationTest, icd_is_the_ordered_quadruple_sum_and_increment_is_its_difference) {
+  for (bool degenerate : {true, false}) {
+    const RestPosedTables tables(degenerate);
+    const IntersectionConfiguration& ia = tables.rest_table;
+    const IntersectionConfiguration& ib = tables.posed_table;
     // A partial, non-identity correspondence with a repeated target (allowed).
     const Matches mt = {{kHead, kHead}, {kHandR, kHandL}, {kFootL, kFootR}, {kChest, kChest}, {kKneeR, kKneeR},
                         {kBack, kChest}};
@@ -424,7 +434,7 @@ TEST(IntersectionConfigurationTest, icd_is_the_ordered_quadruple_sum_and_increme
     EXPECT_NEAR(running, icd, 1e-12 * icd);
   }
   // Large match lists (> 64, the no-allocation limit) take the heap path and agree as well.
-  const IntersectionConfiguration ia(a.mesh, a.D);
+  const IntersectionConfiguration ia(rest().mesh, rest().D);
   Matches many;
   for (int r = 0; r < 70; ++r) many.emplace_back(r % kNumLabels, (r * 7 + 3) % kNumLabels);
   const Matches head(many.begin(), many.begin() + 69);
@@ -569,12 +579,10 @@ TEST(IntersectionConfigurationTest, tosca_pose_pair_landmarks_prefer_true_matche
 }
 
 TEST(IncrementalIcdTest, pushes_are_the_increments_and_truncation_restores_prefixes) {
-  const Shape& a = rest();
-  const Shape& b = posed();
   for (bool degenerate : {true, false}) {
-    ICOptions o;
-    o.include_degenerate = degenerate;
-    const IntersectionConfiguration ia(a.mesh, a.D, o), ib(b.mesh, b.D, o);
+    const RestPosedTables tables(degenerate);
+    const IntersectionConfiguration& ia = tables.rest_table;
+    const IntersectionConfiguration& ib = tables.posed_table;
     IncrementalIcd icd(ia, ib);
     EXPECT_EQ(icd.size(), 0u);
     EXPECT_EQ(icd.raw(), 0.0);
@@ -609,7 +617,7 @@ TEST(IncrementalIcdTest, pushes_are_the_increments_and_truncation_restores_prefi
   }
   ICOptions other;
   other.sigma_ratio *= 2.0;
-  const IntersectionConfiguration ia(a.mesh, a.D), ib(b.mesh, b.D, other);
+  const IntersectionConfiguration ia(rest().mesh, rest().D), ib(posed().mesh, posed().D, other);
   EXPECT_THROW(IncrementalIcd(ia, ib), InvalidInputError);
 }
 
