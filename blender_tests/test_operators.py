@@ -346,6 +346,14 @@ def test_inspect_link_highlights_its_nodes(addon):
     assert bpy.data.objects["SymCorr highlight"]["symcorr_link"] == 1
     with pytest.raises(RuntimeError, match="does not exist"):
         op("inspect_link")(index=999)
+    # After the target moves, the highlight sits on the link's moved end.
+    b.location = (b.location[0] + 1.5, b.location[1], b.location[2])
+    bpy.context.view_layer.update()
+    select([links], links)
+    assert op("inspect_link")(index=2) == {"FINISHED"}
+    V = np.array([v.co[:] for v in bpy.data.objects["SymCorr highlight"].data.vertices])
+    assert np.allclose(V[:42].mean(axis=0), item.source_position, atol=1e-4)
+    assert np.allclose(V[42:84].mean(axis=0), np.array(item.target_position) + [1.5, 0.0, 0.0], atol=1e-4)
 
 
 def test_electors_mode_and_options(addon):
