@@ -48,6 +48,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "trunk_core_share") o.search.trunk_core_share_tolerance = x;
     else if (key == "trunk_unpaired") o.search.trunk_unpaired_tolerance = x;
     else if (key == "trunk_same_core_count") o.search.trunk_same_core_count = x != 0;
+    else if (key == "orientation_roots_when_undecided") o.search.orientation_roots_when_undecided = x != 0;
     else if (key == "path_length") o.search.path_length_tolerance = x;
     else if (key == "path_radius") o.search.path_radius_tolerance = x;
     else if (key == "part_consistency") o.search.part_consistency = x != 0;

@@ -382,10 +382,50 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     Eigen::VectorXd vertex_area = Eigen::VectorXd::Zero(mesh.n_vertices());
     for (int fi = 0; fi < mesh.n_faces(); ++fi)
       for (int k = 0; k < 3; ++k) vertex_area[mesh.F(fi, k)] += areas[fi] / 3.0;
+    // Roots of the end features' limbs for `orientation_root_fallback` (see the option).
+    std::vector<Eigen::Vector3d> root(F, Eigen::Vector3d::Constant(kNaN));
+    Eigen::Vector3d root_origin = Eigen::Vector3d::Zero();
+    S.canonical_form_decided = canonical && !forms.empty();
+    for (const auto& form : forms) S.canonical_form_decided = S.canonical_form_decided && form.decided;
+    {
+      int count = 0;
+      for (int c : S.structure.core_nodes) {
+        root_origin += sk.positions.row(c).transpose();
+        ++count;
+      }
+      if (count == 0)
+        for (int f = 0; f < F; ++f)
+          if (S.features[f].kind == NodeKind::Junction) {
+            root_origin += sk.positions.row(S.features[f].node).transpose();
+            ++count;
+          }
+      if (count > 0) root_origin /= count;
+      for (const auto& L : S.symmetry.links) {
+        if (!L.central() || L.nodes.size() < 2) continue;
+        for (const bool end_at_to : {true, false}) {
+          const int e = end_at_to ? L.to : L.from, j = end_at_to ? L.from : L.to;
+          const int f = S.feature_of_node[e];
+          if (f < 0 || S.features[f].kind != NodeKind::End || sk.kind[j] != NodeKind::Junction) continue;
+          const SkeletonLink from_j = end_at_to ? L : reversed_link(L);
+          const double reach = std::min(2.0 * sk.radius[j], 0.5 * from_j.length);
+          size_t i = 1;
+          while (i + 1 < from_j.nodes.size() && from_j.arc[i] < reach) ++i;
+          root[f] = sk.positions.row(from_j.nodes[i]).transpose();
+        }
+      }
+    }
+    auto root_chirality = [&](int a, int b, int c) {
+      if (!root[a].allFinite() || !root[b].allFinite() || !root[c].allFinite()) return 0.0;
+      const Eigen::Vector3d pa = root[a] - root_origin, pb = root[b] - root_origin, pc = root[c] - root_origin;
+      const double scale = pa.norm() * pb.norm() * pc.norm();
+      const double d = scale > 0 ? pa.dot(pb.cross(pc)) / scale : 0.0;
+      return std::isfinite(d) ? d : 0.0;
+    };
     S.handedness.assign(static_cast<size_t>(F) * F * F, 0.0);
-    auto put = [&](int x, int y, int z, double h) { S.handedness[(static_cast<size_t>(x) * F + y) * F + z] = h; };
+    S.root_handedness.assign(static_cast<size_t>(F) * F * F, 0.0);
     // All six orderings of a triple: even permutations keep the sign, odd ones flip it.
-    auto put_triple = [&](int a, int b, int c, double h) {
+    auto put_triple_in = [&](std::vector<double>& table, int a, int b, int c, double h) {
+      auto put = [&](int x, int y, int z, double v) { table[(static_cast<size_t>(x) * F + y) * F + z] = v; };
       put(a, b, c, h);
       put(b, c, a, h);
       put(c, a, b, h);
@@ -393,10 +433,15 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
       put(a, c, b, -h);
       put(c, b, a, -h);
     };
+    auto put_triple = [&](int a, int b, int c, double h) { put_triple_in(S.handedness, a, b, c, h); };
+    auto thresholded = [&](double h) {
+      return std::abs(h) < opt.orientation_min_chirality ? 0.0 : h / opt.orientation_min_chirality;
+    };
     for (size_t i = 0; i < ends.size(); ++i)
       for (size_t j = i + 1; j < ends.size(); ++j)
         for (size_t k = j + 1; k < ends.size(); ++k) {
           const int fa = ends[i], fb = ends[j], fc = ends[k];
+          put_triple_in(S.root_handedness, fa, fb, fc, thresholded(root_chirality(fa, fb, fc)));
           if (canonical) {
             // Chirality in the oriented canonical form; below the threshold: 0 (not used), else
             // scaled so that it passes the search's confidence check.
@@ -406,7 +451,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
             double h = k >= 0 && form_of[vb] == k && form_of[vc] == k && forms[k].decided
                            ? canonical_chirality(forms[k], va, vb, vc)
                            : 0.0;
-            h = std::abs(h) < opt.orientation_min_chirality ? 0.0 : h / opt.orientation_min_chirality;
+            h = thresholded(h);
             if (S.orientation_flipped) h = -h;
             put_triple(fa, fb, fc, h);
             continue;

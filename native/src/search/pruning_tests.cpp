@@ -272,11 +272,15 @@ bool test_orientation(const SearchContext& c, int p, int q) {
   int agree = 0, disagree = 0;
   const double conf = c.opt.orientation_confidence;
   const int k = static_cast<int>(c.matched.size());
+  const bool roots = c.opt.orientation_roots_when_undecided &&
+                     (!c.P.canonical_form_decided || !c.Q.canonical_form_decided) &&
+                     !c.P.root_handedness.empty() && !c.Q.root_handedness.empty();
   for (int i = 0; i < k; ++i)
     for (int j = i + 1; j < k; ++j) {
       const auto [pi, qi] = c.matched[i];
       const auto [pj, qj] = c.matched[j];
-      const double hp = c.P.hand(p, pi, pj), hq = c.Q.hand(q, qi, qj);
+      const double hp = roots ? c.P.root_hand(p, pi, pj) : c.P.hand(p, pi, pj);
+      const double hq = roots ? c.Q.root_hand(q, qi, qj) : c.Q.hand(q, qi, qj);
       if (std::abs(hp) < conf || std::abs(hq) < conf) continue;  // junctions give 0
       if ((hp > 0) == (hq > 0)) ++agree;
       else ++disagree;

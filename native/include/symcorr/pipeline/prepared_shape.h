@@ -121,6 +121,14 @@ struct PreparedShape {
   std::shared_ptr<IntersectionConfiguration> ic;  ///< fuzzy-geodesic table over the features' surface vertices
   std::vector<double> handedness;            ///< #F³ handedness of triples of orientation nodes at their geodesic centre (0 otherwise)
   std::vector<bool> orientation_node;        ///< #F feature takes part in handedness triples (ends; paired non-core junctions)
+  /// #F³ chirality of the limbs' roots of triples of end features (0 otherwise), for shapes whose
+  /// canonical form is undecided: det[r_a − o, r_b − o, r_c − o] / (|·||·||·|), r the skeleton node
+  /// where each end's link leaves its junction (at twice the junction radius, at most half the
+  /// link), o the centroid of the core nodes (of the junction features without a core); scaled
+  /// and thresholded like `handedness`. Extrinsic, but the roots sit on the body, which poses move
+  /// little. See `SearchOptions::orientation_roots_when_undecided`.
+  std::vector<double> root_handedness;
+  bool canonical_form_decided = false;       ///< every canonical form of the shape is decided
   bool oriented = true;                      ///< false when the surface orientation could not be made consistent
   bool orientation_flipped = false;          ///< the mesh was inward-facing; handedness was negated
   std::vector<std::string> messages;         ///< notes (repairs, orientation, ...)
@@ -130,6 +138,10 @@ struct PreparedShape {
   double hand(int a, int b, int c) const {
     const int m = n_features();
     return handedness[(static_cast<size_t>(a) * m + b) * m + c];
+  }
+  double root_hand(int a, int b, int c) const {
+    const int m = n_features();
+    return root_handedness[(static_cast<size_t>(a) * m + b) * m + c];
   }
 };
 

@@ -134,6 +134,14 @@ struct SearchOptions {
   /// (0 = any confident disagreement rejects; meant for reliable handedness, see
   /// `PrepareOptions::orientation_centre_width`).
   double orientation_max_disagreement = 1.0;
+  /// Orientation test between shapes of which one has an undecided canonical form (where it is
+  /// silent otherwise): compare the chirality of the limbs' roots (`PreparedShape::root_handedness`)
+  /// on both shapes instead. Default on since session 6: SHREC ant 81's form is undecided (volume
+  /// ratio 0.23), and 81 → 82 copy 2 goes 0.27 → 0.45 strict, no other harness row moves (4
+  /// copies). Using the roots on every pair instead: ants 0.77 → 0.89 and tosca-intra 0.87 → 0.90,
+  /// but SHREC humans 1.00 → 0.42 and the composites 1.00 → 0.74 / 0.86 (a torso's limb roots lie
+  /// nearly in one plane), mean 0.920 → 0.821.
+  bool orientation_roots_when_undecided = true;
   std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true, true}};
                                              ///< per-test switch (index = PruneTest)
   long long max_tree_nodes = 300000;         ///< node budget; the search stops and reports when hit
