@@ -174,6 +174,20 @@ void bind_match(py::module_& m) {
           },
           py::arg("a"), py::arg("b"), py::arg("c"),
           "handedness of the feature triple (a, b, c) used by the orientation test (0 when not an orientation triple)")
+      .def(
+          "root_handedness",
+          [](const PreparedShape& s, int a, int b, int c) {
+            const int F = s.n_features();
+            if (a < 0 || b < 0 || c < 0 || a >= F || b >= F || c >= F)
+              throw InvalidInputError("feature index out of range");
+            if (s.root_handedness.size() != static_cast<size_t>(F) * F * F) return 0.0;
+            return s.root_hand(a, b, c);
+          },
+          py::arg("a"), py::arg("b"), py::arg("c"),
+          "chirality of the limbs' roots of the end-feature triple (a, b, c), used by the orientation test when a "
+          "canonical form is undecided (0 when not confident)")
+      .def_property_readonly("canonical_form_decided", [](const PreparedShape& s) { return s.canonical_form_decided; },
+                             "every oriented canonical form of the shape decided its reflection")
       .def_property_readonly("embedding_positions", [](const PreparedShape& s) { return s.embedding.positions; },
                              "#N x 3 least-squares MDS positions of the skeleton nodes (per sub-skeleton)")
       .def_property_readonly("embedding_stress", [](const PreparedShape& s) { return s.embedding.part_normalized_stress; },

@@ -102,6 +102,18 @@ def test_candidates_are_sorted_and_contain_the_identity(symcorr, demo):
     assert A.handedness(a, b, c) == -A.handedness(b, a, c)
     with pytest.raises(symcorr.Error):
         A.handedness(0, 0, A.n_features)
+    assert A.canonical_form_decided
+    # Limb-root chirality: confident triples on the quadruped (the humanoid's limb roots lie in
+    # one plane, so none of its triples is confident), antisymmetric like the handedness.
+    Q = symcorr.prepare(str(demo / "quadruped.obj"))
+    ends = [f for f in Q.orientation_nodes if Q.skeleton.kinds[Q.feature_nodes[f]] == "end"]
+    triples = [(x, y, z) for i, x in enumerate(ends) for j, y in enumerate(ends[i + 1:], i + 1) for z in ends[j + 1:]]
+    confident = [t for t in triples if abs(Q.root_handedness(*t)) >= 1.0]
+    assert confident
+    x, y, z = confident[0]
+    assert Q.root_handedness(x, y, z) == -Q.root_handedness(y, x, z)
+    with pytest.raises(symcorr.Error):
+        Q.root_handedness(-1, 0, 1)
 
 
 def test_prepared_shape_exposes_the_search_measures(symcorr, demo):
