@@ -85,6 +85,8 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
                                                                                  : OrientationMethod::CanonicalForm;
     else if (key == "canonical_samples") o.canonical_form.samples = static_cast<int>(x);
     else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
+    else if (key == "canonical_candidate_axes") o.canonical_form.candidate_axes = static_cast<int>(x);
+    else if (key == "canonical_max_decided_axis") o.canonical_form.max_decided_axis = static_cast<int>(x);
     else if (key == "orientation_min_chirality") o.orientation_min_chirality = x;
     else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;

@@ -119,7 +119,7 @@ OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMeth
   out.third_axis = best_k;
   const double flip = best_signed < 0 ? -1.0 : 1.0;
   out.volume_ratio = std::abs(best_ratio);
-  out.decided = out.volume_ratio >= o.min_volume_ratio;
+  out.decided = out.volume_ratio >= o.min_volume_ratio && best_k <= o.max_decided_axis;
   // Positions and the area-weighted centroid.
   Eigen::VectorXd va = Eigen::VectorXd::Zero(n);
   for (int f = 0; f < mesh.n_faces(); ++f)

@@ -27,7 +27,7 @@
 ///    embedded body is flat (ratio 0.00–0.02); the torso's front/back thickness is the fifth
 ///    axis (ratio 0.90–0.95). Quadrupeds use the third (0.97–0.99).
 /// 5. The chosen axis is negated when V_signed < 0. The frame is *decided* when the ratio is at
-///    least `min_volume_ratio`.
+///    least `min_volume_ratio` and the axis is not later than `max_decided_axis`.
 ///
 /// Measured (32 samples) on the ground-truth feature correspondences of the 18 TOSCA harness
 /// pairs, triples of orientation features with |normalized det| ≥ 0.05 on both shapes: the signs
@@ -48,6 +48,13 @@ struct CanonicalFormOptions {
   int samples = 32;              ///< farthest-point samples (≥ 4); default 32
   int candidate_axes = 10;       ///< eigen-directions searched for the third axis (≥ 3); default 10
   double min_volume_ratio = 0.5; ///< |V_signed| / V_abs needed to decide the reflection; default 0.5
+  /// The frame is decided only when its third axis is at most this eigen-direction index (0-based).
+  /// Default 5. A body's thickness is a low-order direction (TOSCA quadrupeds: index 2, humans: 4);
+  /// SHREC ants 82 and 83 picked 8 and 7 (volume ratios 0.75 and 0.96) and their triples were coin
+  /// flips. Undecided, their pairs use the limbs' roots (`SearchOptions::orientation_roots_when_undecided`):
+  /// harness (4 copies) shrec-ant 0.79 → 0.89, every other category unchanged (octopus 121, index 6,
+  /// stays at 1.00), mean over the categories 0.922 → 0.932.
+  int max_decided_axis = 5;
 };
 
 /// Result of `oriented_canonical_form`.
