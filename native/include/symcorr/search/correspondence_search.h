@@ -67,9 +67,10 @@ struct SearchOptions {
   /// one axis on 83) measures trunk distances to other cores, and the test rejected 9 of 11 true
   /// pairs. Default on since session 6: over 4 translated copies shrec-ant 0.65 → 0.77 strict and
   /// human-cross recall 0.87 → 0.94 at the same precision (michael0 pairs gain 3–6 matches), no
-  /// pair worse. It makes the ants' trees larger: SHREC 83 → 84 (copy 2) searches 215k nodes in
-  /// ~93 ms, the slowest harness match (81 → 82 copy 2 took 245k nodes / 128 ms before the tighter
-  /// match-count bound, `IncrementalIcd` and `orientation_roots_when_undecided`; now 31k / 14 ms).
+  /// pair worse. It makes the ants' trees larger where their orientation test is silent: 81 → 82
+  /// copy 2 took 245k nodes / 128 ms before the tighter match-count bound, `IncrementalIcd` and the
+  /// limb-root orientation fallback, 31k nodes / 14 ms after; the slowest harness match is now
+  /// octopus 121 → 122 (~56k nodes, 63 ms).
   bool trunk_same_core_count = true;
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
   double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
