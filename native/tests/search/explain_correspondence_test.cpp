@@ -73,10 +73,12 @@ TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_incomparable_cores
   EXPECT_GT(P.core_share, 0.0);
   EXPECT_LT(P.core_share, 1.0);
   EXPECT_GE(trunk_failures(o), 1);
-  Q.core_share = 3.0 * P.core_share;
-  EXPECT_GE(trunk_failures(o), 1);  // default tolerance 2: always applies
-  o.trunk_core_share_tolerance = 0.3;
+  Q.core_share = 1.2 * P.core_share;  // relative difference 0.18: comparable under the default 0.3
+  EXPECT_GE(trunk_failures(o), 1);
+  Q.core_share = 3.0 * P.core_share;  // relative difference 1.0
   EXPECT_EQ(trunk_failures(o), 0);
+  o.trunk_core_share_tolerance = 2.0;  // the largest relative difference: always applies
+  EXPECT_GE(trunk_failures(o), 1);
 }
 
 TEST(ExplainCorrespondenceTest, part_consistency_keeps_a_cut_off_feature_out_of_a_connected_match) {

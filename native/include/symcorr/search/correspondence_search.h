@@ -59,9 +59,13 @@ struct SearchOptions {
   /// ε_T for two features that both have no symmetric partner (a head, a tail); 0 = `trunk_tolerance`. Default 0.
   double trunk_unpaired_tolerance = 0.0;
   /// The trunk test applies only when the two shapes' core shares (core-path length / skeleton
-  /// length) differ by at most this relative difference; default 2 (always: the largest possible
-  /// relative difference is 2).
-  double trunk_core_share_tolerance = 2.0;
+  /// length) differ by at most this relative difference (2, the largest possible, = always).
+  /// Default 0.3 since session 6: trunk distances are measured to the core, so they compare only
+  /// between cores of similar extent (TOSCA cat0's core covers 0.15 of its skeleton, dog0's 0.23).
+  /// Harness (4 copies, mean thesis strict over the categories): 2 → 0.932, 0.8 → 0.932,
+  /// 0.65 / 0.5 → 0.938, 0.3 → 0.944 (tosca-intra 0.87 → 0.92, quadruped-cross 0.67 → 0.75, no row
+  /// worse), 0.15 / 0 → 0.944. (In session 3, before the later tests, 0.3 had been worse: 0.797 vs 0.807.)
+  double trunk_core_share_tolerance = 0.3;
   /// The trunk test applies only when both shapes have as many core paths (symmetry axes): an
   /// axis broken in two on one shape only (SHREC ant 84, copy 2: axes {0, 12} and {1, 11} against
   /// one axis on 83) measures trunk distances to other cores, and the test rejected 9 of 11 true
