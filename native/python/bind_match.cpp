@@ -106,6 +106,14 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
   }
 }
 
+// Entry (a, b, c) of a #F³ feature-triple table of `s` (0 when the table is absent).
+double triple_entry(const PreparedShape& s, const std::vector<double>& table, int a, int b, int c) {
+  const int F = s.n_features();
+  if (a < 0 || b < 0 || c < 0 || a >= F || b >= F || c >= F) throw InvalidInputError("feature index out of range");
+  if (table.size() != static_cast<size_t>(F) * F * F) return 0.0;
+  return table[(static_cast<size_t>(a) * F + b) * F + c];
+}
+
 }  // namespace
 
 void bind_match(py::module_& m) {
@@ -167,24 +175,12 @@ void bind_match(py::module_& m) {
                              "features that take part in the orientation test's handedness triples")
       .def(
           "handedness",
-          [](const PreparedShape& s, int a, int b, int c) {
-            const int F = s.n_features();
-            if (a < 0 || b < 0 || c < 0 || a >= F || b >= F || c >= F)
-              throw InvalidInputError("feature index out of range");
-            if (s.handedness.size() != static_cast<size_t>(F) * F * F) return 0.0;
-            return s.hand(a, b, c);
-          },
+          [](const PreparedShape& s, int a, int b, int c) { return triple_entry(s, s.handedness, a, b, c); },
           py::arg("a"), py::arg("b"), py::arg("c"),
           "handedness of the feature triple (a, b, c) used by the orientation test (0 when not an orientation triple)")
       .def(
           "root_handedness",
-          [](const PreparedShape& s, int a, int b, int c) {
-            const int F = s.n_features();
-            if (a < 0 || b < 0 || c < 0 || a >= F || b >= F || c >= F)
-              throw InvalidInputError("feature index out of range");
-            if (s.root_handedness.size() != static_cast<size_t>(F) * F * F) return 0.0;
-            return s.root_hand(a, b, c);
-          },
+          [](const PreparedShape& s, int a, int b, int c) { return triple_entry(s, s.root_handedness, a, b, c); },
           py::arg("a"), py::arg("b"), py::arg("c"),
           "chirality of the limbs' roots of the end-feature triple (a, b, c), used by the orientation test when a "
           "canonical form is undecided (0 when not confident)")
