@@ -382,7 +382,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     Eigen::VectorXd vertex_area = Eigen::VectorXd::Zero(mesh.n_vertices());
     for (int fi = 0; fi < mesh.n_faces(); ++fi)
       for (int k = 0; k < 3; ++k) vertex_area[mesh.F(fi, k)] += areas[fi] / 3.0;
-    // Roots of the end features' limbs for `orientation_root_fallback` (see the option).
+    // Roots of the end features' limbs, for `root_handedness` (see PreparedShape).
     std::vector<Eigen::Vector3d> root(F, Eigen::Vector3d::Constant(kNaN));
     Eigen::Vector3d root_origin = Eigen::Vector3d::Zero();
     S.canonical_form_decided = canonical && !forms.empty();

@@ -54,10 +54,9 @@ struct Searcher {
   std::priority_queue<std::pair<double, int>> heap;
   std::vector<Candidate> store;
   std::vector<std::pair<int, int>> ends;  // scratch: the end-feature pairs of a leaf
-  // Raw ICD of matched[0, i) for i <= valid_prefix (a new pair at position k invalidates the
-  // prefixes longer than k); made when the first leaf is scored.
+  // Raw ICDs of the prefixes of `ctx.matched`: a push at position k truncates it to k, so its
+  // first min(size, |matched|) entries always belong to the current path.
   std::unique_ptr<IncrementalIcd> path_icd;
-  size_t valid_prefix = 0;
 
   Searcher(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) : ctx{P, Q, o, {}, {}, {}, {}, {}} {
     ctx.match_of_p.assign(P.n_features(), -1);
@@ -73,6 +72,7 @@ struct Searcher {
     static_failure.assign(static_cast<size_t>(P.n_features()) * n_q, -1);
     for (int p = 0; p < P.n_features(); ++p)
       for (int q = 0; q < n_q; ++q) static_failure[static_cast<size_t>(p) * n_q + q] = first_static_failure(p, q);
+    if (P.ic && Q.ic) path_icd = std::make_unique<IncrementalIcd>(*P.ic, *Q.ic);
     if (n_q <= 64) {
       static_targets.assign(P.n_features(), 0);
       for (int p = 0; p < P.n_features(); ++p)
@@ -102,8 +102,8 @@ struct Searcher {
   // Branch and bound on the number of matches: no leaf below can come within `null_slack` of
   // the longest leaf found so far. Such leaves would be cut at their last "nothing" branch
   // anyway; the bound cuts them where it first knows.
-  bool match_bound_cuts(int next_level) const {
-    return enabled(PruneTest::Bound) && reachable_matches(next_level) < best - ctx.opt.null_slack;
+  bool match_bound_cuts(int reachable) const {
+    return enabled(PruneTest::Bound) && reachable < best - ctx.opt.null_slack;
   }
 
   bool enabled(PruneTest t) const { return ctx.opt.enabled[static_cast<int>(t)]; }
@@ -164,12 +164,11 @@ struct Searcher {
   // Raw ICD of the current path from the cached ICDs of its prefixes: sibling leaves share them,
   // and each prefix's increment (the terms with its last pair) is computed at most once.
   double raw_prefix_icd() {
-    if (!path_icd) path_icd = std::make_unique<IncrementalIcd>(*ctx.P.ic, *ctx.Q.ic);
+    if (!path_icd) return 0.0;  // no tables (a shape without features never reaches a leaf)
     const size_t n = ctx.matched.size();
-    // valid_prefix may exceed n after "nothing" branches: the path then ends with stale pairs.
-    path_icd->truncate(std::min(valid_prefix, n));
+    // After "nothing" branches the path may still hold pairs of a deeper, finished branch.
+    path_icd->truncate(n);
     for (size_t i = path_icd->size(); i < n; ++i) path_icd->push(ctx.matched[i]);
-    valid_prefix = n;
     res.stats.icd_terms = path_icd->terms();
     return path_icd->raw();
   }
@@ -184,11 +183,11 @@ struct Searcher {
   // path holds its pairs, so its raw ICD is at least the path's (the terms are non-negative), and
   // it has at most `reachable_matches` pairs, so its normalized ICD is at least raw / quadruples(that).
   // When that bound is not below the worst kept ICD no leaf below can enter the store.
-  bool icd_bound_cuts(int next_level) {
+  bool icd_bound_cuts(int reachable) {
     if (!enabled(PruneTest::IcdBound) || ctx.opt.icd_ends_only || heap.empty() ||
         static_cast<int>(store.size()) < ctx.opt.max_candidates)
       return false;
-    const double terms = quadruples(static_cast<size_t>(reachable_matches(next_level)));
+    const double terms = quadruples(static_cast<size_t>(reachable));
     if (!(terms > 0)) return false;
     return raw_prefix_icd() / terms >= heap.top().first;
   }
@@ -230,11 +229,12 @@ struct Searcher {
       ctx.match_of_p[p] = q;
       ctx.match_of_q[q] = p;
       used_q ^= bit(q);
-      valid_prefix = std::min(valid_prefix, ctx.matched.size());
+      if (path_icd) path_icd->truncate(ctx.matched.size());
       ctx.matched.push_back({p, q});
-      if (match_bound_cuts(level + 1))
+      const int reachable = reachable_matches(level + 1);
+      if (match_bound_cuts(reachable))
         ++res.stats.pruned[static_cast<int>(PruneTest::Bound)];
-      else if (icd_bound_cuts(level + 1))
+      else if (icd_bound_cuts(reachable))
         ++res.stats.pruned[static_cast<int>(PruneTest::IcdBound)];
       else
         dfs(level + 1);
@@ -246,7 +246,7 @@ struct Searcher {
     }
     // Match p to nothing.
     if (!ctx.opt.partial) return;
-    if (match_bound_cuts(level + 1)) {
+    if (match_bound_cuts(reachable_matches(level + 1))) {
       ++res.stats.pruned[static_cast<int>(PruneTest::Bound)];
       return;
     }
