@@ -65,6 +65,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
     else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));
     else if (key == "min_length_ratio") o.voting.min_length_ratio = x;
+    else if (key == "profile_scale") o.voting.profile_scale = x;
     else if (key == "icd_ends_only") o.search.icd_ends_only = x != 0;
     else if (key == "min_vote_share") o.sa.min_vote_share = x;
     else if (key == "sa_iterations") o.sa.max_iterations = static_cast<int>(x);
@@ -102,6 +103,8 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;
     else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
     else if (key == "ic_junction_rings") o.ic_junction_rings = x != 0;
+    else if (key == "profile_bins") o.profile.bins = static_cast<int>(x);
+    else if (key == "profile_range") o.profile.range = x;
     else throw InvalidInputError("unknown prepare option '" + key + "'");
   }
 }
@@ -198,6 +201,8 @@ void bind_match(py::module_& m) {
       .def_readonly("core_share", &PreparedShape::core_share, "core-path length / skeleton length")
       .def_readonly("path_length", &PreparedShape::path_length, "#F×#F normalized skeleton path lengths (eq. 3.3)")
       .def_readonly("path_radius", &PreparedShape::path_radius, "#F×#F normalized mean path radii (eq. 3.4)")
+      .def_readonly("distance_profile", &PreparedShape::distance_profile,
+                    "#F×bins geodesic distance profile of each feature's surface vertex (features/distance_profile.h)")
       .def_property_readonly("messages", [](const PreparedShape& s) { return s.messages; })
       .def_property_readonly("timings_ms", [](const PreparedShape& s) {
         py::dict d;

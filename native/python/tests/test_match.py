@@ -158,3 +158,27 @@ def test_icd_variants_keep_the_identity(symcorr, demo):
         assert len(pairs) == A.n_features and (pairs[:, 0] == pairs[:, 1]).all()
     with pytest.raises(Exception):
         symcorr.prepare((V, F), options={"ic_junction_ring": 1})  # misspelt: refused, not ignored
+
+
+def test_distance_profiles_pair_mirror_images(symcorr, demo):
+    A = symcorr.prepare(str(demo / "humanoid.obj"))
+    P = np.asarray(A.distance_profile)
+    assert P.shape == (A.n_features, 64)
+    assert np.all(np.diff(P, axis=1) >= 0) and np.all((P >= 0) & (P <= 1))
+    # Symmetric partners (left and right hand, foot) see the surface alike; other features do not.
+    pairs = [tuple(p) for p in A.symmetry_pairs]  # feature ids
+    assert len(pairs) == 2
+    d = lambda a, b: np.abs(P[a] - P[b]).mean()
+    partners = {f for p in pairs for f in p}
+    for a, b in pairs:
+        others = [d(a, c) for c in range(A.n_features) if c not in (a, b) and c in partners]
+        assert d(a, b) < 0.25 * min(others)
+    B = symcorr.prepare(str(demo / "humanoid.obj"), options={"profile_bins": 16, "profile_range": 2})
+    assert np.asarray(B.distance_profile).shape == (A.n_features, 16)
+    with pytest.raises(ValueError):
+        symcorr.prepare(str(demo / "humanoid.obj"), options={"profile_bins": 1})
+    # The vote factor is a tolerance; switched off the identity is still found.
+    r = symcorr.match(A, A, tolerances={"profile_scale": 0})
+    assert (r["match_pairs"][:, 0] == r["match_pairs"][:, 1]).all()
+    # Shapes prepared with different sampling still match (the factor is then left out).
+    assert len(symcorr.match(A, B)["matches"]) > 0

@@ -39,7 +39,12 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
     if (sr.stats.budget_hit)
       r.messages.push_back("search stopped at its node budget (" + std::to_string(so.max_tree_nodes) + " nodes)");
     ScopedStageTimer tv(r.timings, "voting");
-    const VotingResult v = weighted_voting(sr.candidates, P.n_features(), Q.n_features(), o.voting);
+    const bool profiles = P.distance_profile.rows() == P.n_features() && Q.distance_profile.rows() == Q.n_features() &&
+                          P.distance_profile.cols() == Q.distance_profile.cols() && P.n_features() > 0;
+    const Eigen::MatrixXd profile =
+        profiles ? profile_dissimilarity(P.distance_profile, Q.distance_profile) : Eigen::MatrixXd();
+    const VotingResult v = weighted_voting(sr.candidates, P.n_features(), Q.n_features(), o.voting,
+                                           profiles ? &profile : nullptr);
     r.electors = static_cast<int>(v.electors.size());
     tv.stop();
     ScopedStageTimer ts(r.timings, "sa_iteration");

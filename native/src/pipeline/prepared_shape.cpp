@@ -296,6 +296,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   std::vector<int> sources(F);
   for (int f = 0; f < F; ++f) sources[f] = S.features[f].surface_vertex;
   const Eigen::MatrixXd D = heat.distances(sources);
+  S.distance_profile = distance_profiles(mesh, D, opt.profile);
   // The IC table's distances: a junction's column measures from its ring of mapped vertices.
   Eigen::MatrixXd D_ic = D;
   if (opt.ic_junction_rings && static_cast<int>(S.skeleton.vertex_node.size()) == mesh.n_vertices()) {

@@ -3,9 +3,15 @@
 #include <algorithm>
 #include <cmath>
 
+#include "symcorr/core/exceptions.h"
+
 namespace symcorr {
 
-VotingResult weighted_voting(const std::vector<Candidate>& cands, int m, int n, const VotingOptions& o) {
+VotingResult weighted_voting(const std::vector<Candidate>& cands, int m, int n, const VotingOptions& o,
+                             const Eigen::MatrixXd* profile) {
+  if (profile && (profile->rows() != m || profile->cols() != n))
+    throw InvalidInputError("weighted voting: profile dissimilarity matrix of the wrong size");
+  const bool use_profile = o.weighted && profile && o.profile_scale > 0;
   VotingResult r;
   r.votes = Eigen::MatrixXd::Zero(m, n);
   size_t longest = 0;
@@ -24,9 +30,15 @@ VotingResult weighted_voting(const std::vector<Candidate>& cands, int m, int n, 
   r.median_icd = sorted[sorted.size() / 2];
   const double eps = std::max(o.icd_epsilon * r.median_icd, 1e-12);
   for (size_t k = 0; k < r.electors.size(); ++k) {
-    const double w = o.weighted ? 1.0 / (icds[k] + eps) : 1.0;
+    double w = o.weighted ? 1.0 / (icds[k] + eps) : 1.0;
+    const auto& matches = cands[r.electors[k]].matches;
+    if (use_profile && !matches.empty()) {
+      double mean = 0;
+      for (const auto& [p, q] : matches) mean += (*profile)(p, q);
+      w *= std::exp(-mean / static_cast<double>(matches.size()) / o.profile_scale);
+    }
     r.weight.push_back(w);
-    for (const auto& [p, q] : cands[r.electors[k]].matches) r.votes(p, q) += w;
+    for (const auto& [p, q] : matches) r.votes(p, q) += w;
   }
   return r;
 }

@@ -20,6 +20,7 @@
 #include "symcorr/diagnosis/structure_diagnosis.h"
 #include "symcorr/embedding/oriented_canonical_form.h"
 #include "symcorr/embedding/skeleton_embedding.h"
+#include "symcorr/features/distance_profile.h"
 #include "symcorr/features/feature_nodes.h"
 #include "symcorr/skeleton/extract_skeleton.h"
 #include "symcorr/symmetry/symmetry_detector.h"
@@ -46,6 +47,7 @@ struct PrepareOptions {
   DiagnosisOptions diagnosis;          ///< diagnosis switches
   SkeletonEmbeddingOptions embedding;  ///< MDS options (the thesis uses 20 SMACOF iterations; default 100)
   ICOptions ic;                        ///< fuzzy-geodesic table options
+  DistanceProfileOptions profile;      ///< sampling of the features' geodesic distance profiles
   /// Fuzzy geodesics of a junction feature start from its *ring* (the surface vertices the skeleton
   /// maps to the junction node: the body's cross-section there) instead of its single closest
   /// vertex, which lies on the belly of one shape and the back of the other; ends keep their tip.
@@ -118,6 +120,8 @@ struct PreparedShape {
   Eigen::MatrixXd path_radius;               ///< #F×#F mean radius along that path / mean radius of the part
   std::vector<int> part;                     ///< #F sub-skeleton of each feature
   std::vector<double> part_share;            ///< #F skeleton length of the feature's sub-skeleton / the longest one
+  /// #F × bins geodesic distance profile of each feature's surface vertex (features/distance_profile.h).
+  Eigen::MatrixXd distance_profile;
   std::shared_ptr<IntersectionConfiguration> ic;  ///< fuzzy-geodesic table over the features' surface vertices
   std::vector<double> handedness;            ///< #F³ handedness of triples of orientation nodes at their geodesic centre (0 otherwise)
   std::vector<bool> orientation_node;        ///< #F feature takes part in handedness triples (ends; paired non-core junctions)

@@ -8,6 +8,13 @@
 /// consistency score 1 / (ICD + ε) (ε = `icd_epsilon` × the median ICD, so a
 /// perfect candidate cannot take all the weight); electors mode gives every
 /// elector weight 1 (Au et al. 2010).
+///
+/// Beyond the thesis, a thesis-mode weight is also multiplied by
+/// exp(−D̄ / `profile_scale`), D̄ the mean distance-profile dissimilarity of the
+/// candidate's pairs (features/distance_profile.h): the ICD measures how the
+/// matched points sit among each other and cannot tell a quadruped turned by
+/// 180° (front legs on hind legs) from the right answer, while the profiles see
+/// the unmatched rest of the surface (where the heavy head is).
 
 #include <vector>
 
@@ -22,6 +29,9 @@ struct VotingOptions {
   bool weighted = true;            ///< weight by 1/(ICD+ε) (thesis); false: one vote per elector (electors)
   double min_length_ratio = 0.7;   ///< candidates shorter than this × the longest do not vote; default 0.7
   double icd_epsilon = 0.05;       ///< ε as a fraction of the median candidate ICD; default 0.05
+  /// Scale of the distance-profile factor exp(−D̄ / scale) of a weighted vote (see the file
+  /// comment); 0 switches it off. Default 0.01 (see docs/engine.md §7 for the measurement).
+  double profile_scale = 0.01;
 };
 
 /// Votes and the voters.
@@ -32,8 +42,12 @@ struct VotingResult {
   double median_icd = 0.0;          ///< median ICD of the voters
 };
 
-/// \brief Accumulate the votes of `candidates` (see the file comment).
+/// \brief Accumulate the votes of `candidates` (see the file comment). `profile_dissimilarity`
+/// (#F_P × #F_Q, optional) holds the pairs' distance-profile dissimilarities; without it, or
+/// with `profile_scale` 0, the weights are the thesis's.
+/// \throws InvalidInputError if `profile_dissimilarity` is given with another size.
 VotingResult weighted_voting(const std::vector<Candidate>& candidates, int n_source, int n_target,
-                             const VotingOptions& options = {});
+                             const VotingOptions& options = {},
+                             const Eigen::MatrixXd* profile_dissimilarity = nullptr);
 
 }  // namespace symcorr
