@@ -66,6 +66,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));
     else if (key == "min_length_ratio") o.voting.min_length_ratio = x;
     else if (key == "profile_scale") o.voting.profile_scale = x;
+    else if (key == "icd_power") o.voting.icd_power = x;
     else if (key == "icd_ends_only") o.search.icd_ends_only = x != 0;
     else if (key == "min_vote_share") o.sa.min_vote_share = x;
     else if (key == "sa_iterations") o.sa.max_iterations = static_cast<int>(x);

@@ -30,7 +30,7 @@ VotingResult weighted_voting(const std::vector<Candidate>& cands, int m, int n, 
   r.median_icd = sorted[sorted.size() / 2];
   const double eps = std::max(o.icd_epsilon * r.median_icd, 1e-12);
   for (size_t k = 0; k < r.electors.size(); ++k) {
-    double w = o.weighted ? 1.0 / (icds[k] + eps) : 1.0;
+    double w = o.weighted ? std::pow(icds[k] + eps, -o.icd_power) : 1.0;
     const auto& matches = cands[r.electors[k]].matches;
     if (use_profile && !matches.empty()) {
       double mean = 0;

@@ -77,6 +77,14 @@ TEST(WeightedVotingTest, short_candidates_do_not_vote_and_weights_follow_icd) {
   const VotingResult v = weighted_voting(cands, 3, 3, o);
   ASSERT_EQ(v.electors, (std::vector<int>{0, 1}));  // one pair < 0.7 × three
   EXPECT_GT(v.weight[0], v.weight[1]);
+  // w = (ICD + ε)^−power, ε = icd_epsilon × the median voter ICD.
+  const double eps = o.icd_epsilon * v.median_icd;
+  for (double power : {1.0, 1.5, 3.0}) {
+    VotingOptions p = o;
+    p.icd_power = power;
+    const VotingResult r = weighted_voting(cands, 3, 3, p);
+    EXPECT_NEAR(r.weight[0] / r.weight[1], std::pow((0.03 + eps) / (0.01 + eps), power), 1e-9);
+  }
   EXPECT_EQ(v.votes(0, 2), 0.0);
   EXPECT_NEAR(v.votes(2, 2), v.weight[0] + v.weight[1], 1e-12);
 }

@@ -5,9 +5,9 @@
 ///
 /// Candidates whose length reaches `min_length_ratio` × the longest candidate
 /// vote for each of their pairs. Thesis mode weights each vote by the
-/// consistency score 1 / (ICD + ε) (ε = `icd_epsilon` × the median ICD, so a
-/// perfect candidate cannot take all the weight); electors mode gives every
-/// elector weight 1 (Au et al. 2010).
+/// consistency score 1 / (ICD + ε)^`icd_power` (ε = `icd_epsilon` × the median
+/// ICD, so a perfect candidate cannot take all the weight; the thesis uses
+/// power 1); electors mode gives every elector weight 1 (Au et al. 2010).
 ///
 /// Beyond the thesis, a thesis-mode weight is also multiplied by
 /// exp(−D̄ / `profile_scale`), D̄ the mean distance-profile dissimilarity of the
@@ -32,6 +32,12 @@ struct VotingOptions {
   /// Scale of the distance-profile factor exp(−D̄ / scale) of a weighted vote (see the file
   /// comment); 0 switches it off. Default 0.01 (see docs/engine.md §7 for the measurement).
   double profile_scale = 0.01;
+  /// Weight 1/(ICD + ε)^power. The thesis takes the reciprocal (power 1); default 1.5 (session
+  /// 7). Hundreds of leg permutations of an ant vote with ICDs only 10–30 % above the right
+  /// answer's, and power 1 lets their number win. Measured (4 translated copies, mean thesis
+  /// strict over the categories, ε_C 0.30): power 1 → 0.964 (shrec-ant 0.84, recall 0.78),
+  /// 1.5 → 0.968 (0.88, 0.82), 2 → 0.966 (tosca-intra 0.98 → 0.96), 3 → 0.952 (armadillo 0.88).
+  double icd_power = 1.5;
 };
 
 /// Votes and the voters.
