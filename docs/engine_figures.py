@@ -3,8 +3,9 @@
 
 usage: PYTHONPATH=build/python python3 docs/engine_figures.py DEMO_DIR OUT_DIR
 DEMO_DIR holds quadruped.obj and humanoid.obj from `symcorr demo --out DEMO_DIR`.
-Writes OUT_DIR/symmetry_humanoid.png, symmetry_quadruped.png, match_humanoid.png and
-canonical_form.png (the oriented canonical form of the orientation test, generated shapes only).
+Writes OUT_DIR/symmetry_humanoid.png, symmetry_quadruped.png, match_humanoid.png,
+canonical_form.png (the oriented canonical form of the orientation test) and distance_profile.png
+(the geodesic distance profiles of the vote factor), from generated shapes only.
 """
 import os
 import sys
@@ -125,6 +126,69 @@ def canonical_form_figure(out):
     plt.close(fig)
 
 
+def distance_profile_figure(path, out):
+    """Quadruped's end features with their geodesic distance profiles and the dissimilarity of a
+    correspondence turned by 180 degrees (front paws on hind paws, head on tail)."""
+    V, F = symcorr.read_mesh(path)
+    S = symcorr.prepare((V, F), name="quadruped")
+    P = np.asarray(S.distance_profile)
+    sv = np.asarray(S.surface_vertices)
+    ends = [f for f, n in enumerate(S.feature_nodes) if S.skeleton.kinds[n] == "end"]
+    X = V[sv]
+
+    def pick(x, z):  # end feature nearest to a side-view spot (x, z)
+        return min(ends, key=lambda f: (X[f, 0] - x) ** 2 + (X[f, 2] - z) ** 2 + 0.5 * X[f, 1] ** 2 * (x != 0))
+
+    front = sorted([f for f in ends if X[f, 0] > 0.2 and X[f, 2] < 0.3], key=lambda f: X[f, 1])
+    hind = sorted([f for f in ends if X[f, 0] < -0.2 and X[f, 2] < 0.3], key=lambda f: X[f, 1])
+    head, tail = pick(1.1, 1.3), pick(-1.25, 0.5)
+    named = [("front paw", front[-1], "tab:blue"), ("front paw (mirror)", front[0], "tab:cyan"),
+             ("hind paw", hind[-1], "tab:red"), ("hind paw (mirror)", hind[0], "tab:orange"),
+             ("head", head, "tab:green"), ("tail tip", tail, "tab:purple")]
+    t = np.linspace(0, 3, P.shape[1])
+    fig, axs = plt.subplots(1, 3, figsize=(15, 4.8), gridspec_kw={"width_ratios": [1.1, 1.3, 1]})
+    ax = axs[0]
+    sub = np.random.default_rng(0).choice(len(V), size=min(len(V), 6000), replace=False)
+    ax.scatter(V[sub, 0], V[sub, 1], s=0.2, c="0.85", zorder=0)
+    for name, f, c in named:
+        ax.scatter(X[f, 0], X[f, 1], s=60, c=c, edgecolor="k", zorder=4, label=name)
+    ax.set_aspect("equal")
+    ax.set_axis_off()
+    ax.set_title("generated quadruped (top view): end features", fontsize=10)
+    ax.legend(fontsize=8, loc="lower center", ncol=3, bbox_to_anchor=(0.5, -0.35))
+    ax = axs[1]
+    keep = t <= 2.0
+    for name, f, c in named:
+        ax.plot(t[keep], 100 * (P[f] - P[front[-1]])[keep], c=c, lw=2 if "mirror" not in name else 1,
+                ls="-" if "mirror" not in name else "--", label=name)
+    ax.set_xlabel("t = geodesic distance / its area-weighted mean")
+    ax.set_ylabel("F(t) - F_front paw(t)   [% of the area]")
+    ax.set_title("distance profiles F, minus the front paw's\n(mirror images coincide; F itself rises from 0 to 1)",
+                 fontsize=10)
+    ax.legend(fontsize=8)
+    ax.grid(alpha=0.3)
+    ax = axs[2]
+    D = np.abs(P[:, None, :] - P[None, :, :]).mean(axis=2)
+    right = [(front[-1], front[-1]), (front[0], front[0]), (hind[-1], hind[-1]), (hind[0], hind[0]),
+             (head, head), (tail, tail)]
+    turned = [(front[-1], hind[0]), (front[0], hind[-1]), (hind[-1], front[0]), (hind[0], front[-1]),
+              (head, tail), (tail, head)]
+    labels = ["front paw", "front paw'", "hind paw", "hind paw'", "head", "tail"]
+    w = 0.38
+    xs = np.arange(len(labels))
+    ax.bar(xs - w / 2, [100 * D[a, b] for a, b in right], w, label="right correspondence (identity): 0")
+    ax.bar(xs + w / 2, [100 * D[a, b] for a, b in turned], w, label="turned by 180 degrees")
+    ax.set_xticks(xs)
+    ax.set_xticklabels(labels, fontsize=8, rotation=20)
+    mean_turned = np.mean([D[a, b] for a, b in turned])
+    ax.set_title("profile dissimilarity x 100 of each pair\nvote factor of the turned candidate:\n"
+                 "exp(-%.4f / 0.01) = %.2f, of the right one 1" % (mean_turned, np.exp(-mean_turned / 0.01)), fontsize=10)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out, dpi=100)
+    plt.close(fig)
+
+
 def main():
     demo, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
@@ -132,6 +196,7 @@ def main():
     symmetry_figure(os.path.join(demo, "quadruped.obj"), os.path.join(out, "symmetry_quadruped.png"), "quadruped")
     match_figure(os.path.join(demo, "humanoid.obj"), os.path.join(out, "match_humanoid.png"))
     canonical_form_figure(os.path.join(out, "canonical_form.png"))
+    distance_profile_figure(os.path.join(demo, "quadruped.obj"), os.path.join(out, "distance_profile.png"))
 
 
 if __name__ == "__main__":

@@ -33,7 +33,9 @@ void bind_geodesics(py::module_& m) {
             py::gil_scoped_release release;
             return s.distances(sources);
           },
-          py::arg("sources"), "#V × len(sources) matrix, one column per source.");
+          py::arg("sources"), "#V × len(sources) matrix, one column per source.")
+      .def_property_readonly("n_retried_columns", &HeatMethodSolver::n_retried_columns,
+                             "columns solved again with a larger time step (see heat_method.h)");
   m.def(
       "skeleton_distances", [](const Skeleton& s) { return skeleton_all_pairs_distances(s); }, py::arg("skeleton"),
       "All-pairs graph distances along skeleton edges (N×N, +inf between disconnected parts).");

@@ -119,3 +119,32 @@ def test_edited_skeleton_remaps_vertices(symcorr):
     vn = np.array(sk.vertex_node)
     assert (vn[V[:, 2] == 0] == 0).all() and (vn[V[:, 2] == 2] == 1).all()
     assert np.all(np.array(sk.radius) > 0)
+
+
+CGAL_DATA = "/usr/share/doc/libcgal-dev/data.tar.gz"  # Debian's libcgal-demo sample meshes
+
+
+@pytest.mark.skipif(not __import__("os").path.exists(CGAL_DATA), reason="libcgal-demo is not installed")
+def test_heat_method_recovers_where_the_heat_vanishes(symcorr, tmp_path):
+    # From the thin tail tip of CGAL's cow the heat at t = h^2 falls below rounding far away;
+    # before the retry with a larger time step 2785 of 2904 vertices came out at distance 0.
+    import tarfile
+
+    with tarfile.open(CGAL_DATA) as tar:
+        member = tar.getmember("data/meshes/cow.off")
+        (tmp_path / "cow.off").write_bytes(tar.extractfile(member).read())
+    V, F = symcorr.read_mesh(str(tmp_path / "cow.off"))
+    tip = int(np.argmin(V[:, 0]))
+    H = symcorr.HeatMethodSolver(V, F)
+    d = np.asarray(H.distance([tip])).ravel()
+    euclid = np.linalg.norm(V - V[tip], axis=1)
+    assert (d == 0).sum() == 1
+    assert np.all(d >= euclid - 0.02)  # a geodesic is never much shorter than the straight line
+    assert H.n_retried_columns >= 1
+    # The batched path retries the same column and leaves the healthy ones alone.
+    D = np.asarray(H.distances([tip, 0]))
+    assert np.allclose(D[:, 0], d) and (D[:, 1] == 0).sum() == 1
+    # A healthy mesh is never retried.
+    B = symcorr.HeatMethodSolver(*symcorr.make_shape("quadruped", 0.03))
+    B.distances(list(range(0, 3000, 300)))
+    assert B.n_retried_columns == 0

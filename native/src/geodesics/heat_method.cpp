@@ -4,7 +4,9 @@
 #include <algorithm>
 #include <cmath>
 #include <exception>
+#include <atomic>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <thread>
 
@@ -96,8 +98,15 @@ void ldlt_solve_rows(const Eigen::SimplicialLDLT<Eigen::SparseMatrix<double>>& l
 
 }  // namespace
 
+// The solver of a larger time step used for columns whose solve failed (n_retried_columns).
+struct HeatMethodSolver::Fallback {
+  std::once_flag once;
+  std::unique_ptr<HeatMethodSolver> solver;
+  std::atomic<int> retried{0};
+};
+
 HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOptions& opts)
-    : opts_(opts), V_(mesh.V), F_(mesh.F) {
+    : opts_(opts), V_(mesh.V), F_(mesh.F), fallback_(std::make_shared<Fallback>()) {
   if (!(opts.time_factor > 0.0) || !std::isfinite(opts.time_factor))
     throw InvalidInputError("heat method: time_factor must be a positive finite number");
   if (!(opts.max_cotangent > 0.0) || !std::isfinite(opts.max_cotangent))
@@ -273,9 +282,10 @@ void HeatMethodSolver::check_source(int s) const {
   }
 }
 
-void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups,
-                                   Eigen::Ref<Eigen::MatrixXd> out) const {
+void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups, Eigen::Ref<Eigen::MatrixXd> out,
+                                   std::vector<char>& broken) const {
   const int k = static_cast<int>(groups.size());
+  broken.assign(k, 0);
   if (k == 0) return;
   const bool avg = use_dirichlet_ && opts_.boundary == HeatBoundary::Average;
   // All work arrays are n×k row-major: one row holds the k columns of a vertex.
@@ -367,6 +377,7 @@ void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups,
       sh = std::min(sh, phi(c, j));
     }
   out.setConstant(kInf);
+  std::vector<int> below(k, 0), reached(k, 0);  // vertices more than h below the source / with a distance
   for (int c = 0; c < n_act_; ++c) {
     const double* sh = shift.data() + static_cast<size_t>(comp_of_compact_[c]) * k;
     const double* pc = phi.row(c).data();
@@ -376,18 +387,47 @@ void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups,
       const double d = pc[j] - sh[j];
       if (!std::isfinite(d)) throw SolverError("heat method: the Poisson solve produced a non-finite distance");
       out(v, j) = std::max(d, 0.0);
+      ++reached[j];
+      if (d < -h_) ++below[j];
     }
   }
+  for (int j = 0; j < k; ++j) broken[j] = below[j] > std::max(8, reached[j] / 200);
   for (int j = 0; j < k; ++j)
     for (int s : groups[j])
       if (compact_[s] < 0) out(s, j) = 0.0;  // isolated source: only itself
+}
+
+int HeatMethodSolver::n_retried_columns() const { return fallback_ ? fallback_->retried.load() : 0; }
+
+void HeatMethodSolver::retry_broken(const std::vector<std::vector<int>>& groups, const std::vector<char>& broken,
+                                    Eigen::Ref<Eigen::MatrixXd> out) const {
+  if (retries_left_ <= 0 || !fallback_ || std::none_of(broken.begin(), broken.end(), [](char b) { return b; }))
+    return;
+  std::call_once(fallback_->once, [&] {
+    TriangleMesh m;
+    m.V = V_;
+    m.F = F_;
+    HeatMethodOptions o = opts_;
+    o.time_factor *= 4.0;
+    o.num_threads = 1;
+    fallback_->solver = std::make_unique<HeatMethodSolver>(m, o);
+    fallback_->solver->retries_left_ = retries_left_ - 1;
+  });
+  for (size_t j = 0; j < groups.size(); ++j)
+    if (broken[j]) {
+      out.col(static_cast<Eigen::Index>(j)) = fallback_->solver->distance(groups[j]);
+      ++fallback_->retried;
+    }
 }
 
 Eigen::VectorXd HeatMethodSolver::distance(const std::vector<int>& sources) const {
   if (sources.empty()) throw InvalidInputError("heat method: no source vertex given");
   for (int s : sources) check_source(s);
   Eigen::MatrixXd out(nv_, 1);
-  solve_block({sources}, out);
+  std::vector<char> broken;
+  const std::vector<std::vector<int>> groups{sources};
+  solve_block(groups, out, broken);
+  retry_broken(groups, broken, out);
   return out.col(0);
 }
 
@@ -408,11 +448,13 @@ Eigen::MatrixXd HeatMethodSolver::distances(const std::vector<int>& sources) con
   // Each worker solves a contiguous range of columns in blocks of kBlockColumns.
   auto work = [&](int begin, int end) {
     std::vector<std::vector<int>> groups;
+    std::vector<char> broken;
     for (int b = begin; b < end; b += kBlockColumns) {
       const int e = std::min(end, b + kBlockColumns);
       groups.clear();
       for (int j = b; j < e; ++j) groups.push_back({sources[j]});
-      solve_block(groups, out.middleCols(b, e - b));
+      solve_block(groups, out.middleCols(b, e - b), broken);
+      retry_broken(groups, broken, out.middleCols(b, e - b));
     }
   };
   if (threads <= 1) {

@@ -42,6 +42,7 @@
 #include <Eigen/Core>
 #include <Eigen/SparseCholesky>
 #include <Eigen/SparseCore>
+#include <memory>
 #include <vector>
 
 #include "symcorr/core/mesh.h"
@@ -144,6 +145,13 @@ class HeatMethodSolver {
   const std::vector<int>& vertex_components() const { return vertex_comp_; }
   /// The options in use.
   const HeatMethodOptions& options() const { return opts_; }
+  /// Columns solved again with a larger time step so far. Far from a source the heat
+  /// can fall below the factorization's rounding error; its normalized gradient is then
+  /// noise and the Poisson step puts the source above much of the surface (seen from the
+  /// thin tail tip of CGAL's cow.off: 96 % of the vertices came out at distance 0). A column
+  /// where more than 0.5 % of the vertices (at least 8) lie more than one mean edge length
+  /// below the source is solved again with 4× the time step, then 16×.
+  int n_retried_columns() const;
 
  private:
   using SpMat = Eigen::SparseMatrix<double>;
@@ -151,8 +159,16 @@ class HeatMethodSolver {
 
   void check_source(int s) const;
   /// Solve one column per entry of `groups` (each entry a set of sources) into
-  /// `out` (#V×groups.size()). Serial; indices already checked.
-  void solve_block(const std::vector<std::vector<int>>& groups, Eigen::Ref<Eigen::MatrixXd> out) const;
+  /// `out` (#V×groups.size()). Serial; indices already checked. `broken[j]` is set
+  /// when column j failed (see `n_retried_columns`).
+  void solve_block(const std::vector<std::vector<int>>& groups, Eigen::Ref<Eigen::MatrixXd> out,
+                   std::vector<char>& broken) const;
+  /// Re-solve the broken columns of `out` with a solver of 4× the time step.
+  void retry_broken(const std::vector<std::vector<int>>& groups, const std::vector<char>& broken,
+                    Eigen::Ref<Eigen::MatrixXd> out) const;
+  struct Fallback;
+  std::shared_ptr<Fallback> fallback_;  // the larger-step solver, built on first need
+  int retries_left_ = 2;                // 4× and 16× the time step
 
   HeatMethodOptions opts_;
   RowMatrixX3d V_;

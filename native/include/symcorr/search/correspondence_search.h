@@ -58,8 +58,9 @@ struct SearchOptions {
   /// sub-skeleton's most eccentric node, a long tail on TOSCA cat0 (legs ≈ 0.73) and a paw on dog0
   /// (legs ≈ 0.97), so 0.25 cut every true leg pair of cat0 → dog0. With the distance-profile vote
   /// factor and `VotingOptions::icd_power` 1.5 the wider test no longer lets turned families win.
-  /// Measured (4 translated copies, mean thesis strict over the categories): 0.25 → 0.964, 0.28 →
-  /// 0.958, 0.30 → 0.968 (quadruped-cross 0.89 → 0.93, recall 0.79 → 0.96; shrec-ant 0.89 → 0.88).
+  /// Measured (4 translated copies, mean thesis strict over the categories, ICD power 1): 0.25 →
+  /// 0.964, 0.28 → 0.958, 0.30 → 0.964 (quadruped-cross 0.89 → 0.93, recall 0.79 → 0.96; shrec-ant
+  /// 0.89 → 0.84); with ICD power 1.5, 0.30 → 0.968 (shrec-ant 0.88).
   double centricity_tolerance = 0.30;
   double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
   /// ε_T for two features that both have no symmetric partner (a head, a tail); 0 = `trunk_tolerance`. Default 0.

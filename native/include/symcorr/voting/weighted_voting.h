@@ -30,7 +30,9 @@ struct VotingOptions {
   double min_length_ratio = 0.7;   ///< candidates shorter than this × the longest do not vote; default 0.7
   double icd_epsilon = 0.05;       ///< ε as a fraction of the median candidate ICD; default 0.05
   /// Scale of the distance-profile factor exp(−D̄ / scale) of a weighted vote (see the file
-  /// comment); 0 switches it off. Default 0.01 (see docs/engine.md §7 for the measurement).
+  /// comment); 0 switches it off. Default 0.01. Measured (session 7, 4 translated copies, mean
+  /// thesis strict over the categories): off 0.944, 0.005 / 0.01 / 0.02 → 0.964 / 0.964 / 0.965
+  /// (tosca-intra 0.92 → 0.98, quadruped-cross 0.75 → 0.89); docs/engine.md §7.
   double profile_scale = 0.01;
   /// Weight 1/(ICD + ε)^power. The thesis takes the reciprocal (power 1); default 1.5 (session
   /// 7). Hundreds of leg permutations of an ant vote with ICDs only 10–30 % above the right
