@@ -46,7 +46,6 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     if (key == "centricity") o.search.centricity_tolerance = x;
     else if (key == "trunk_distance") o.search.trunk_tolerance = x;
     else if (key == "trunk_core_share") o.search.trunk_core_share_tolerance = x;
-    else if (key == "trunk_unpaired") o.search.trunk_unpaired_tolerance = x;
     else if (key == "trunk_same_core_count") o.search.trunk_same_core_count = x != 0;
     else if (key == "orientation_roots_when_undecided") o.search.orientation_roots_when_undecided = x != 0;
     else if (key == "path_length") o.search.path_length_tolerance = x;
@@ -67,10 +66,8 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "min_length_ratio") o.voting.min_length_ratio = x;
     else if (key == "profile_scale") o.voting.profile_scale = x;
     else if (key == "icd_power") o.voting.icd_power = x;
-    else if (key == "icd_ends_only") o.search.icd_ends_only = x != 0;
     else if (key == "min_vote_share") o.sa.min_vote_share = x;
     else if (key == "sa_iterations") o.sa.max_iterations = static_cast<int>(x);
-    else if (key == "sa_vote_weight") o.sa.vote_weight = x;
     else throw InvalidInputError("unknown tolerance '" + key + "'");
   }
 }
@@ -93,12 +90,9 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
     else if (key == "axis_pairs_yield") o.symmetry.axis_pairs_yield = x != 0;
-    else if (key == "gap_from_junction_ball") o.symmetry.gap_from_junction_ball = x != 0;
-    else if (key == "axis_links_join_symmetric_junctions") o.symmetry.axis_links_join_symmetric_junctions = x != 0;
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;
-    else if (key == "centricity_by_mean") o.centricity_by_mean = x != 0;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
     else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;

@@ -69,8 +69,9 @@ def match(source, target, mode="thesis", partial=True, orientation=True, max_tre
     ``matches`` also comes as numpy arrays under ``match_pairs`` (#M×2 feature ids) and
     ``match_scores``. ``tolerances`` overrides numeric options by name: centricity,
     trunk_distance, path_length, path_radius, part_consistency, rotation_distortion, orientation_confidence,
-    part_share, null_slack, max_candidates, min_length_ratio, min_vote_share, sa_iterations, icd_ends_only
-    (see SearchOptions in correspondence_search.h; unknown names raise).
+    part_share, null_slack, max_candidates, min_length_ratio, min_vote_share, sa_iterations, profile_scale,
+    icd_power, spatial_flat_volume, … (the full list: ``apply_tolerances`` in native/python/bind_match.cpp;
+    see SearchOptions in correspondence_search.h and VotingOptions in weighted_voting.h; unknown names raise).
     """
     if not isinstance(source, PreparedShape):
         source = prepare(source, mode=mode)

@@ -152,12 +152,14 @@ def test_symmetry_link_pairs_explain_the_symmetry_pairs(symcorr, demo):
 
 def test_icd_variants_keep_the_identity(symcorr, demo):
     V, F = symcorr.read_mesh(str(demo / "humanoid.obj"))
-    for prep, tol in (({"ic_junction_rings": 0}, {}), ({}, {"icd_ends_only": 1})):
+    for prep, tol in (({"ic_junction_rings": 0}, {}), ({}, {"icd_power": 1, "profile_scale": 0})):
         A = symcorr.prepare((V, F), options=prep)
         pairs = symcorr.match(A, A, tolerances=tol)["match_pairs"]
         assert len(pairs) == A.n_features and (pairs[:, 0] == pairs[:, 1]).all()
     with pytest.raises(Exception):
         symcorr.prepare((V, F), options={"ic_junction_ring": 1})  # misspelt: refused, not ignored
+    with pytest.raises(ValueError):
+        symcorr.match(A, A, tolerances={"icd_ends_only": 1})  # removed in session 7: refused
 
 
 def test_distance_profiles_pair_mirror_images(symcorr, demo):

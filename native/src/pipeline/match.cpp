@@ -18,6 +18,7 @@ MatchOptions MatchOptions::for_mode(MatchMode mode) {
     // The baseline stays Au et al.'s method: none of symcorr's later additions to the tests.
     o.search.part_consistency = false;
     o.search.spatial_max_stress = 0.0;
+    o.search.spatial_flat_volume = 0.0;
     o.search.spatial_references = 3;  // Electors' three previous nodes
   }
   return o;
@@ -53,12 +54,7 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
                                        : "no candidate long enough to vote";
       return r;
     }
-    SAOptions sa = o.sa;
-    if (so.icd_ends_only) {
-      sa.icd_source_mask.assign(P.n_features(), false);
-      for (int f = 0; f < P.n_features(); ++f) sa.icd_source_mask[f] = P.features[f].kind == NodeKind::End;
-    }
-    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, sa)
+    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, o.sa)
                                        : greedy_selection(v, *P.ic, *Q.ic, o.sa);
   }
   for (size_t i = 0; i < r.sa.matches.size(); ++i)

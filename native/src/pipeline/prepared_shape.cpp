@@ -192,10 +192,6 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     cent[i] = c ? s / c : 0.0;
     part_max[S.structure.part[i]] = std::max(part_max[S.structure.part[i]], cent[i]);
   }
-  std::vector<double> part_mean(S.structure.n_parts, 0.0);
-  for (int i = 0; i < N; ++i) part_mean[S.structure.part[i]] += cent[i];
-  for (int p = 0; p < S.structure.n_parts; ++p)
-    if (part_cnt[p] > 0) part_mean[p] /= part_cnt[p];
   // Trunk distance normalized by the maximum within the same dominating core path; with
   // `trunk_by_paired` the maximum over the features that have a symmetric partner (the paired
   // limbs both shapes share), so that one long unpaired branch (a tail) does not rescale the rest.
@@ -235,7 +231,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     const int p = S.structure.part[v];
     S.part[f] = p;
     S.part_share[f] = longest_part > 0 ? part_len[p] / longest_part : 1.0;
-    const double norm = opt.centricity_by_mean ? part_mean[p] : part_max[p];
+    const double norm = part_max[p];
     S.centricity[f] = norm > 0 ? cent[v] / norm : 0.0;
     const int core = S.structure.core_of[v];
     S.trunk[f] = (core >= 0 && td_max[core] > 0 && std::isfinite(S.structure.trunk_distance[v]))

@@ -36,26 +36,12 @@ struct Correspondence {
   }
 };
 
-// The pairs whose ICD is scored: those of the masked source features when at least two.
-std::vector<std::pair<int, int>> scored_pairs(const std::vector<std::pair<int, int>>& pairs,
-                                              const std::vector<bool>& mask) {
-  if (mask.empty()) return pairs;
-  std::vector<std::pair<int, int>> out;
-  for (const auto& m : pairs)
-    if (m.first < static_cast<int>(mask.size()) && mask[m.first]) out.push_back(m);
-  return out.size() >= 2 ? out : pairs;
-}
-
 double global_score(const Correspondence& c, const Eigen::MatrixXd& vhat, double icd_ref,
-                    const IntersectionConfiguration& a, const IntersectionConfiguration& b,
-                    const std::vector<bool>& mask, double* icd_out, double vote_weight = 1.0) {
+                    const IntersectionConfiguration& a, const IntersectionConfiguration& b, double* icd_out) {
   const auto pairs = c.pairs();
   double s = 0;
   for (const auto& [p, q] : pairs) s += vhat(p, q);
-  if (vote_weight != 1.0 && !pairs.empty())
-    s = std::pow(std::max(s, 0.0), vote_weight) * std::pow(static_cast<double>(pairs.size()), 1.0 - vote_weight);
-  const auto scored = scored_pairs(pairs, mask);
-  const double icd = scored.size() >= 2 ? icd_normalized(a, b, scored) : 0.0;
+  const double icd = pairs.size() >= 2 ? icd_normalized(a, b, pairs) : 0.0;
   if (icd_out) *icd_out = icd;
   return s / (1.0 + icd / std::max(icd_ref, 1e-12));
 }
@@ -103,7 +89,7 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
     alt.add_path(cands[id], id);
     if (alt.pairs().size() == cur.pairs().size()) continue;  // nothing new under the 1-1 rule
     ++tried;
-    const double g_alt = global_score(alt, vhat, v.median_icd, a, b, o.icd_source_mask, nullptr, o.vote_weight);
+    const double g_alt = global_score(alt, vhat, v.median_icd, a, b, nullptr);
     if (k == 0 || g_alt >= g) {
       cur = alt;
       g = g_alt;
@@ -135,7 +121,7 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
     // Refill holes left by the supplanted path from the other paths in use.
     for (int id : ranked)
       if (in_use[id] && id != weakest) alt.add_path(cands[id], id);
-    const double g_alt = global_score(alt, vhat, v.median_icd, a, b, o.icd_source_mask, nullptr, o.vote_weight);
+    const double g_alt = global_score(alt, vhat, v.median_icd, a, b, nullptr);
     if (g_alt > g) {
       cur = alt;
       g = g_alt;
@@ -146,7 +132,7 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
       failed[trial] = true;
     }
   }
-  r.global_score = global_score(cur, vhat, v.median_icd, a, b, o.icd_source_mask, &r.icd, o.vote_weight);
+  r.global_score = global_score(cur, vhat, v.median_icd, a, b, &r.icd);
   r.matches = cur.pairs();
   finish(r, v.votes, o);
   return r;

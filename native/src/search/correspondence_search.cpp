@@ -53,7 +53,6 @@ struct Searcher {
   // Max-heap on ICD keeps the best `max_candidates` leaves.
   std::priority_queue<std::pair<double, int>> heap;
   std::vector<Candidate> store;
-  std::vector<std::pair<int, int>> ends;  // scratch: the end-feature pairs of a leaf
   // Raw ICDs of the prefixes of `ctx.matched`: a push at position k truncates it to k, so its
   // first min(size, |matched|) entries always belong to the current path.
   std::unique_ptr<IncrementalIcd> path_icd;
@@ -142,20 +141,8 @@ struct Searcher {
     return -1;
   }
 
-  // Normalized ICD of the current path (or of its end pairs with `icd_ends_only`).
-  double leaf_icd(bool store_full) {
-    const std::vector<std::pair<int, int>>* scored = &ctx.matched;
-    if (ctx.opt.icd_ends_only) {
-      ends.clear();
-      for (const auto& m : ctx.matched)
-        if (ctx.P.features[m.first].kind == NodeKind::End) ends.push_back(m);
-      if (ends.size() >= 2) scored = &ends;
-    }
-    if (scored != &ctx.matched) {
-      // Once the store is full only a leaf below the worst kept ICD gets in: stop summing above it.
-      return store_full && !heap.empty() ? icd_normalized_below(*ctx.P.ic, *ctx.Q.ic, *scored, heap.top().first)
-                                         : icd_normalized(*ctx.P.ic, *ctx.Q.ic, *scored);
-    }
+  // Normalized ICD of the current path.
+  double leaf_icd() {
     const size_t n = ctx.matched.size();
     const double terms = quadruples(n);
     return terms > 0 ? raw_prefix_icd() / terms : 0.0;
@@ -184,7 +171,7 @@ struct Searcher {
   // it has at most `reachable_matches` pairs, so its normalized ICD is at least raw / quadruples(that).
   // When that bound is not below the worst kept ICD no leaf below can enter the store.
   bool icd_bound_cuts(int reachable) {
-    if (!enabled(PruneTest::IcdBound) || ctx.opt.icd_ends_only || heap.empty() ||
+    if (!enabled(PruneTest::IcdBound) || heap.empty() ||
         static_cast<int>(store.size()) < ctx.opt.max_candidates)
       return false;
     const double terms = quadruples(static_cast<size_t>(reachable));
@@ -199,7 +186,7 @@ struct Searcher {
     best = std::max(best, k);
     if (k < ctx.opt.min_leaf_ratio * best) return;  // too short to ever vote: skip its ICD
     const bool full = static_cast<int>(store.size()) >= ctx.opt.max_candidates;
-    const double icd = leaf_icd(full);
+    const double icd = leaf_icd();
     if (!full) {
       heap.push({icd, static_cast<int>(store.size())});
       store.push_back(Candidate{ctx.matched, icd});

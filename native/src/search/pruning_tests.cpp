@@ -32,10 +32,7 @@ bool test_trunk_distance(const SearchContext& c, int p, int q) {
     return true;
   // Core nodes themselves have trunk distance 0 on both sides.
   if (a == 0.0 && b == 0.0) return true;
-  // Unpaired features (a head, a tail) may get their own tolerance.
-  const bool unpaired = c.P.partner[p] < 0 && c.Q.partner[q] < 0;
-  const double tol = unpaired && c.opt.trunk_unpaired_tolerance > 0 ? c.opt.trunk_unpaired_tolerance : c.opt.trunk_tolerance;
-  return relative_difference(a, b) <= tol;
+  return relative_difference(a, b) <= c.opt.trunk_tolerance;
 }
 
 namespace {

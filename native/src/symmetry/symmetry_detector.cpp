@@ -61,7 +61,7 @@ double coverage(const Skeleton& s, const SkeletonLink& x, const SkeletonLink& y,
       gap_start = -1.0;
       covered = ta;
     } else {
-      if (gap_start < 0) gap_start = o.gap_from_junction_ball ? std::max(covered, junction_radius) : covered;
+      if (gap_start < 0) gap_start = covered;
       if (ta - gap_start > max_gap) break;
     }
   }
@@ -206,7 +206,6 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
   for (size_t l = 0; l < info.links.size(); ++l) {
     const auto& L = info.links[l];
     if (o.axes_avoid_paired_links && paired_link[l]) continue;
-    if (o.axis_links_join_symmetric_junctions && (pairs_at[L.from].empty() || pairs_at[L.to].empty())) continue;
     if (L.central() && deg[L.from] >= 3 && deg[L.to] >= 3 && info.link_score[l] >= o.axis_threshold)
       central.push_back(static_cast<int>(l));
   }

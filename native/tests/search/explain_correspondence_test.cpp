@@ -164,6 +164,33 @@ TEST(ExplainCorrespondenceTest, spatial_test_passes_when_one_frame_cannot_be_inv
   EXPECT_GE(failures, 1);
 }
 
+TEST(ExplainCorrespondenceTest, spatial_test_does_not_invert_a_flat_frame) {
+  // Q is P with its MDS embedding flattened to 2 % of its height: every target frame of three
+  // references is nearly flat (four feet on one ground plane), its inverse map blows up, and the
+  // target -> source check rejects pairs of the identity. With `spatial_flat_volume` such a frame
+  // is only mapped onto, never inverted, and the identity passes.
+  // The quadruped's skeleton spreads in three dimensions (the humanoid's lies nearly in a plane).
+  static const PreparedShape P = prepare_shape(make_quadruped(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
+  PreparedShape Q = P;
+  Q.embedding.positions.col(2) *= 0.02;  // the principal axis of least spread
+  std::vector<std::pair<int, int>> identity;
+  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
+  auto spatial_failures = [&](const SearchOptions& so) {
+    int n = 0;
+    for (const auto& v : explain_correspondence(P, Q, identity, so))
+      n += v.failed_test == static_cast<int>(PruneTest::Spatial);
+    return n;
+  };
+  SearchOptions o;
+  o.spatial_references = 3;  // the rule applies to three-vector frames
+  ASSERT_GT(o.spatial_flat_volume, 0.0);
+  EXPECT_EQ(spatial_failures(o), 0);
+  o.spatial_flat_volume = 0.0;
+  EXPECT_GE(spatial_failures(o), 1);
+  // Electors mode is Au et al.'s test: no flat-frame rule.
+  EXPECT_EQ(MatchOptions::for_mode(MatchMode::Electors).search.spatial_flat_volume, 0.0);
+}
+
 TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_differently_broken_axes) {
   // Q is P with its trunk distances rescaled (the trunk test rejects pairs of the identity) and
   // one more core path: its axis broke in two. Trunk distances are then measured to different

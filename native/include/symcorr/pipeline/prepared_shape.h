@@ -58,12 +58,6 @@ struct PrepareOptions {
   /// which both shapes share), falling back to the largest of all when none has a partner; false
   /// divides by the largest of all (thesis), which one long unpaired branch (a tail) dominates.
   bool trunk_by_paired = true;
-  /// Centricity (eq. 3.1) normalization: false (default, thesis) divides by the largest centricity
-  /// of the sub-skeleton, true by its mean over the sub-skeleton's nodes (the most eccentric node
-  /// is a tail on one shape and a hind foot on another). Measured (session 5, 2 copies): it fixes
-  /// the README demo's cow → camel but turns cat0 → dog0 and cat0 → horse0 by 180°
-  /// (quadruped-cross 0.76 → 0.63), like ε_C 0.30 or 0.35 does.
-  bool centricity_by_mean = false;
   /// Orientation test: a junction feature with a symmetric partner that is not a core node (a hand
   /// with fingers at the far end of an arm) takes part in handedness triples like an end; default on.
   bool orientation_paired_junctions = true;

@@ -34,14 +34,6 @@ namespace symcorr {
 struct SAOptions {
   int max_iterations = 200;     ///< supplant/attempt rounds; default 200
   double min_vote_share = 0.05; ///< final pairs need at least this share of their row's votes; default 0.05
-  /// Source features whose pairs count in the global score's ICD (empty = all; fewer than two
-  /// counted pairs = all): `SearchOptions::icd_ends_only` sets it to the end features.
-  std::vector<bool> icd_source_mask;
-  /// Weight of the votes in the global score G = (Σ v̂(p,q))^w · n^(1−w) / (1 + ICD / median ICD) over
-  /// the n pairs: 1 (default) sums the normalized votes, 0 counts the pairs (the SA then compares
-  /// correspondences by size and ICD alone). Measured (session 5, 2 copies, mean thesis strict
-  /// over the categories): 0 → 0.908, 0.5 → 0.921 against 0.928.
-  double vote_weight = 1.0;
 };
 
 /// The final correspondence.

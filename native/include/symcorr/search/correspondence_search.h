@@ -63,8 +63,6 @@ struct SearchOptions {
   /// 0.89 → 0.84); with ICD power 1.5, 0.30 → 0.968 (shrec-ant 0.88).
   double centricity_tolerance = 0.30;
   double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
-  /// ε_T for two features that both have no symmetric partner (a head, a tail); 0 = `trunk_tolerance`. Default 0.
-  double trunk_unpaired_tolerance = 0.0;
   /// The trunk test applies only when the two shapes' core shares (core-path length / skeleton
   /// length) differ by at most this relative difference (2, the largest possible, = always).
   /// Default 0.3 since session 6: trunk distances are measured to the core, so they compare only
@@ -127,11 +125,13 @@ struct SearchOptions {
   /// Spatial test with 3 references: a frame whose normalized volume |det[x1, x2, x3]| /
   /// (|x1| |x2| |x3|) is below this is nearly flat (four feet on one ground plane) and is not
   /// inverted: only the map from the other frame to it is checked (both flat: the test passes).
-  /// 0 = off. Default 0. Measured (session 5, 2 copies): 0.05 fixes cat0 → cat1 (the four
-  /// feet of cat1 are coplanar, so the inverse map blew up: distortion 1.33 one way, 73.7 the
-  /// other; tosca-intra 0.82 → 0.95) but lets turned or mirrored correspondences through
-  /// elsewhere (quadruped-cross 0.76 → 0.64, composite-stick 1.00 → 0.80); 0.02: 0.86 / 0.69.
-  double spatial_flat_volume = 0.0;
+  /// 0 = off. Default 0.05 since session 7. The four feet of TOSCA cat1 are coplanar, so the
+  /// inverse map blew up (distortion 1.33 one way, 73.7 the other). Session 5 (2 copies) kept it
+  /// off: it let turned or mirrored correspondences through (quadruped-cross 0.76 → 0.64). With
+  /// the distance-profile vote factor they no longer win (4 copies, mean thesis strict over the
+  /// categories): 0 → 0.969, 0.02 → 0.968, 0.05 → 0.970, 0.1 → 0.970. At 0.05 no row loses
+  /// precision, horse0 → horse5 goes 0.92 → 1.00 on copies 2–3 (composite-stick recall 0.92 → 0.99).
+  double spatial_flat_volume = 0.05;
   /// Spatial test: silent (passes) for features in a sub-skeleton whose MDS embedding has a
   /// normalized stress above this on either shape; 0 = never. Default 0.01. Skeletons with many
   /// long thin branches (8 legs and antennae of an ant, an octopus's arms) cannot be embedded in
@@ -164,12 +164,6 @@ struct SearchOptions {
   /// is computed: they cannot vote (`VotingOptions::min_length_ratio`; `match_prepared` uses that
   /// value) and would only take places among the `max_candidates` kept. Default 0.7.
   double min_leaf_ratio = 0.7;
-  /// Score leaves (and the SA's global score) by the ICD of the end-feature pairs only, when there
-  /// are at least two; default off. On the candidates of cat0→cat1 this separates all-correct
-  /// from all-wrong ones far better than the full ICD (median 0.0031 vs 0.0131, against 0.0182 vs
-  /// 0.0157), but over the harness (2 translated copies, with junction rings) the mean thesis
-  /// strict precision falls 0.872 → 0.836: composites lose the junctions' support (0.75 ± 0.35).
-  bool icd_ends_only = false;
 };
 
 /// A candidate correspondence (a root-to-leaf path).

@@ -59,21 +59,6 @@ struct SymmetryOptions {
   /// `SearchOptions::spatial_max_stress`: mean thesis strict over the categories 0.913 → 0.928,
   /// shrec-ant 0.75 ± 0.35 → 0.89 ± 0.16, every other category unchanged.
   bool axis_pairs_yield = true;
-  /// Locality filter: an unmatched stretch is measured from the edge of the junction's ball at
-  /// the earliest (the branching region is not tested), so one node just outside the ball that
-  /// fails a filter does not end the cluster. Default off. Measured (session 6): on SHREC ant 82
-  /// (copy 2) the first node past the ball (arc 0.113 against 0.157 on the other leg, ball radius
-  /// 0.097) failed the Distance filter and ended every leg pair at the 4-leg junction: 1 symmetry
-  /// pair, 4 with the rule. Harness (4 translated copies): mean thesis strict 0.908 → 0.915
-  /// (shrec-ant 0.65 → 0.72, every other category unchanged), but with `trunk_same_core_count`
-  /// 0.920 → 0.919 (ant pairs move both ways: their left/right is decided by unreliable
-  /// canonical forms, not by the pairs).
-  bool gap_from_junction_ball = false;
-  /// An axis link must join two junctions that both have a symmetric link pair: a junction
-  /// without one (a stub on a bent tail) ends the axis before it. Default off. Measured
-  /// (session 5, 2 copies): TOSCA cat1's axis no longer runs into its tail, most pairs gain a
-  /// match, but cat0 → cat1 stays turned and tosca-intra falls 0.82 → 0.76 (mean unchanged).
-  bool axis_links_join_symmetric_junctions = false;
   bool axes_avoid_paired_links = true;  ///< links of a junction's strongest symmetric pair never become axis links
                                        ///< (an arm between the hand and the shoulders); default on since session 3
                                        ///< (docs/engine.md §2: mean thesis strict over categories 0.807 → 0.861)
