@@ -15,6 +15,16 @@ namespace {
 
 const PreparedShape& humanoid() { return test::prepared_humanoid(); }
 
+// Pairs of the identity correspondence P → Q whose walk through the search fails the spatial test.
+int spatial_failures(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) {
+  std::vector<std::pair<int, int>> identity;
+  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
+  int n = 0;
+  for (const auto& v : explain_correspondence(P, Q, identity, o))
+    n += v.failed_test == static_cast<int>(PruneTest::Spatial);
+  return n;
+}
+
 }  // namespace
 
 TEST(ExplainCorrespondenceTest, identity_passes_every_test_in_search_order) {
@@ -124,20 +134,12 @@ TEST(ExplainCorrespondenceTest, spatial_test_is_silent_on_a_folded_embedding) {
   PreparedShape Q = P;
   for (int i = 0; i < Q.embedding.positions.rows(); ++i)
     for (int k = 0; k < 3; ++k) Q.embedding.positions(i, k) += 3.0 * std::sin(12.9898 * i + 78.233 * k);
-  std::vector<std::pair<int, int>> identity;
-  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
-  auto spatial_failures = [&](const PreparedShape& target, const SearchOptions& so) {
-    int n = 0;
-    for (const auto& v : explain_correspondence(P, target, identity, so))
-      n += v.failed_test == static_cast<int>(PruneTest::Spatial);
-    return n;
-  };
   SearchOptions o;
-  EXPECT_GE(spatial_failures(Q, o), 1);
+  EXPECT_GE(spatial_failures(P, Q, o), 1);
   for (double& s : Q.embedding.part_normalized_stress) s = 0.5;
-  EXPECT_EQ(spatial_failures(Q, o), 0);
+  EXPECT_EQ(spatial_failures(P, Q, o), 0);
   o.spatial_max_stress = 0.0;  // never silent
-  EXPECT_GE(spatial_failures(Q, o), 1);
+  EXPECT_GE(spatial_failures(P, Q, o), 1);
 }
 
 TEST(ExplainCorrespondenceTest, spatial_test_passes_when_one_frame_cannot_be_inverted) {
@@ -150,18 +152,12 @@ TEST(ExplainCorrespondenceTest, spatial_test_passes_when_one_frame_cannot_be_inv
     for (int k = 0; k < 2; ++k) Q.embedding.positions(i, k) += 3.0 * std::sin(12.9898 * i + 78.233 * k);
     Q.embedding.positions(i, 2) = 0.0;
   }
-  std::vector<std::pair<int, int>> identity;
-  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
   SearchOptions o;
   o.rotation_distortion_tolerance = 0.5;  // strict, so that the source -> target map would fail
-  for (const auto& v : explain_correspondence(P, Q, identity, o))
-    EXPECT_NE(v.failed_test, static_cast<int>(PruneTest::Spatial)) << "feature " << v.source;
+  EXPECT_EQ(spatial_failures(P, Q, o), 0);
   // Checking the source -> target map alone, the scramble is seen.
   o.spatial_both_directions = false;
-  int failures = 0;
-  for (const auto& v : explain_correspondence(P, Q, identity, o))
-    failures += v.failed_test == static_cast<int>(PruneTest::Spatial);
-  EXPECT_GE(failures, 1);
+  EXPECT_GE(spatial_failures(P, Q, o), 1);
 }
 
 TEST(ExplainCorrespondenceTest, spatial_test_does_not_invert_a_flat_frame) {
@@ -173,20 +169,12 @@ TEST(ExplainCorrespondenceTest, spatial_test_does_not_invert_a_flat_frame) {
   static const PreparedShape P = prepare_shape(make_quadruped(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
   PreparedShape Q = P;
   Q.embedding.positions.col(2) *= 0.02;  // the principal axis of least spread
-  std::vector<std::pair<int, int>> identity;
-  for (int f = 0; f < P.n_features(); ++f) identity.push_back({f, f});
-  auto spatial_failures = [&](const SearchOptions& so) {
-    int n = 0;
-    for (const auto& v : explain_correspondence(P, Q, identity, so))
-      n += v.failed_test == static_cast<int>(PruneTest::Spatial);
-    return n;
-  };
   SearchOptions o;
   o.spatial_references = 3;  // the rule applies to three-vector frames
   ASSERT_GT(o.spatial_flat_volume, 0.0);
-  EXPECT_EQ(spatial_failures(o), 0);
+  EXPECT_EQ(spatial_failures(P, Q, o), 0);
   o.spatial_flat_volume = 0.0;
-  EXPECT_GE(spatial_failures(o), 1);
+  EXPECT_GE(spatial_failures(P, Q, o), 1);
   // Electors mode is Au et al.'s test: no flat-frame rule.
   EXPECT_EQ(MatchOptions::for_mode(MatchMode::Electors).search.spatial_flat_volume, 0.0);
 }
