@@ -274,6 +274,14 @@ def test_links_follow_the_objects_after_drawing(addon):
         followed = np.all(np.abs(P1 - moved(P0)) < 1e-4, axis=1)
         assert np.all(stayed | followed), obj.name
         assert stayed.any() and followed.any(), obj.name
+    # Each tube's start ring is its source end, its end ring the target end.
+    from symcorr_blender import display
+
+    start = display.tube_start_mask(len(before[tubes.name]))
+    assert start.any() and (~start).any()
+    P1 = _evaluated_points(tubes)
+    assert np.allclose(P1[start], before[tubes.name][start], atol=1e-5)
+    assert np.allclose(P1[~start], moved(before[tubes.name][~start]), atol=1e-4)
     # Moving the source moves the other ends.
     a.location = (a.location[0] - 3.0, a.location[1], a.location[2])
     bpy.context.view_layer.update()

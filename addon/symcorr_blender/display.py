@@ -152,6 +152,13 @@ def tubes(segments, radius, colours, sides=8):
     return np.vstack(Vs), np.vstack(Fs), np.vstack(Cs)
 
 
+def tube_start_mask(n_vertices, sides=8):
+    """For the vertices ``V`` of ``tubes(..., sides)``: True on the ring at each segment's start
+    (a), False on the ring at its end (b). Every tube emitted holds its start ring then its end ring."""
+    ring = np.concatenate([np.ones(sides, dtype=bool), np.zeros(sides, dtype=bool)])
+    return np.tile(ring, int(n_vertices) // (2 * sides))
+
+
 def concat(*parts):
     """Concatenate several ``(V, F, C)`` triples into one."""
     Vs, Fs, Cs, base = [], [], [], 0

@@ -78,16 +78,6 @@ def follow_objects(obj, source, target, on_source):
         hook.matrix_inverse = holder.matrix_world.inverted()
 
 
-def _nearest_is_source(V, sp, tp):
-    """Per vertex of ``V``: whether its nearest link end is a source end."""
-    V = np.asarray(V, dtype=float).reshape(-1, 3)
-    ends = np.vstack([np.asarray(sp, dtype=float).reshape(-1, 3), np.asarray(tp, dtype=float).reshape(-1, 3)])
-    if len(V) == 0 or len(ends) == 0:
-        return np.zeros(len(V), dtype=bool)
-    d = ((V[:, None, :] - ends[None, :, :]) ** 2).sum(axis=2)
-    return d.argmin(axis=1) < len(np.asarray(sp).reshape(-1, 3))
-
-
 def draw_links(context, source, target, result, labels=False):
     """Create (or replace) the links object of ``result``; returns it."""
     import bpy
@@ -134,7 +124,7 @@ def draw_links(context, source, target, result, labels=False):
     tube = display.coloured_object(f"{name}.tubes", TV, TF, TC, coll, "links_display", parent=obj)
     tube["symcorr_links_of"] = name
     tube.show_in_front = True
-    follow_objects(tube, source, target, _nearest_is_source(TV, sp, tp))
+    follow_objects(tube, source, target, display.tube_start_mask(len(TV)))  # source end = start ring
 
     matched_s = {m["source"] for m in matches}
     matched_t = {m["target"] for m in matches}
