@@ -90,6 +90,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
     else if (key == "axis_pairs_yield") o.symmetry.axis_pairs_yield = x != 0;
+    else if (key == "group_score_margin") o.symmetry.group_score_margin = x;
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;

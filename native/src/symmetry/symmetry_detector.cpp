@@ -267,8 +267,21 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
   assign = [&](int core, const std::vector<SymmetricLinkPair>& cand, int j, int depth) {
     // Groups: connected sets of >= 3 links in the "is symmetric to" graph where
     // every member has at least two partners (octopus legs), not a chain of pairs.
+    // A link takes part when it has two partners scoring within `group_score_margin` of the
+    // junction's best pair, or three partners at all: a tail that looks a little like both legs
+    // does not make the legs a group, an odd leg among eight does not leave the octopus's.
+    double best_score = 0.0;
+    for (const auto& p : cand) best_score = std::max(best_score, p.score);
+    std::map<int, int> strong, total;
+    for (const auto& p : cand)
+      for (int l : {p.link_a, p.link_b}) {
+        ++total[l];
+        if (p.score >= best_score - o.group_score_margin) ++strong[l];
+      }
+    auto member = [&](int l) { return strong[l] >= 2 || total[l] >= 3; };
     std::map<int, std::set<int>> nb;
     for (const auto& p : cand) {
+      if (!member(p.link_a) || !member(p.link_b)) continue;
       nb[p.link_a].insert(p.link_b);
       nb[p.link_b].insert(p.link_a);
     }

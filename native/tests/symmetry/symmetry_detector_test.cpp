@@ -54,6 +54,28 @@ TEST(SymmetryDetectorTest, octopus_legs_form_one_group) {
   for (int v : d.sym.groups[0]) EXPECT_EQ(d.sym.group_of[v], 0);
 }
 
+TEST(SymmetryDetectorTest, quadruped_legs_are_pairs_not_a_group_with_the_tail) {
+  // Facing +x, mirror-symmetric about y = 0: the front and the hind legs are the two pairs. Each
+  // leg also resembles the tail (hips) or the neck (shoulders), but much less than its partner.
+  for (double voxel : {0.03, 0.02}) {
+    ShapeOptions so;
+    so.voxel_size = voxel;
+    const Detected d = detect(make_quadruped(so));
+    EXPECT_TRUE(d.sym.groups.empty()) << "voxel " << voxel;
+    ASSERT_EQ(d.sym.pairs.size(), 2u) << "voxel " << voxel;
+    for (const auto& p : d.sym.pairs) {
+      const Eigen::RowVector3d a = d.skel.positions.row(p[0]), b = d.skel.positions.row(p[1]);
+      EXPECT_LT(a[1] * b[1], 0.0);                // opposite sides
+      EXPECT_NEAR(a[0], b[0], 0.05);              // both front or both hind
+      EXPECT_LT(std::max(a[2], b[2]), 0.2);       // feet, not the head or the tail tip
+    }
+    // Every pair joining links into a group without the margin (1 = the old rule).
+    SymmetryOptions all;
+    all.group_score_margin = 1.0;
+    EXPECT_FALSE(detect(make_quadruped(so), all).sym.groups.empty()) << "voxel " << voxel;
+  }
+}
+
 TEST(SymmetryDetectorTest, torus_and_stick_have_no_symmetry_axis) {
   EXPECT_FALSE(detect(make_torus()).sym.symmetry_found);
   EXPECT_FALSE(detect(make_stick()).sym.symmetry_found);

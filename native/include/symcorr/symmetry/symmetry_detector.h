@@ -59,6 +59,16 @@ struct SymmetryOptions {
   /// `SearchOptions::spatial_max_stress`: mean thesis strict over the categories 0.913 → 0.928,
   /// shrec-ant 0.75 ± 0.35 → 0.89 ± 0.16, every other category unchanged.
   bool axis_pairs_yield = true;
+  /// Group similarity: a link joins a group only with two partners scoring at least the
+  /// junction's best pair score minus this, or with three partners at all; 1 = every link with
+  /// two partners (before session 7). Default 0.15. Two legs alike at 0.99 and a tail like each of
+  /// them at 0.67–0.71 are a pair and a tail, not three mutually symmetric parts: at the hips and
+  /// shoulders of the generated quadruped the legs became groups of three with the tail or neck,
+  /// so it had no symmetry pair (voxel 0.03; one at 0.025 and 0.02). Now it gets both leg pairs
+  /// at all three voxel sizes, and the generated octopus keeps its group of 8 (one leg there is
+  /// alike the others at only 0.71–0.75, but with seven partners). Harness (4 copies): identical
+  /// rows at 0.15; 0.25 → mean 0.971 against 0.970 (shrec-ant 0.89, octopus recall 0.93).
+  double group_score_margin = 0.15;
   bool axes_avoid_paired_links = true;  ///< links of a junction's strongest symmetric pair never become axis links
                                        ///< (an arm between the hand and the shoulders); default on since session 3
                                        ///< (docs/engine.md §2: mean thesis strict over categories 0.807 → 0.861)
