@@ -54,14 +54,17 @@ struct SearchOptions {
   bool partial = true;                       ///< allow matching a feature to nothing; default on
   bool match_kinds = true;                   ///< only junction↔junction and end↔end; default on
   double part_share_tolerance = 0.5;         ///< kind test also compares the features' sub-skeleton length shares; default 0.5
-  /// ε_C of eq. 3.1; default 0.30 (session 7; 0.25 until then). Centricity is normalized by the
+  /// ε_C of eq. 3.1; default 0.35 (session 7; 0.25 until then). Centricity is normalized by the
   /// sub-skeleton's most eccentric node, a long tail on TOSCA cat0 (legs ≈ 0.73) and a paw on dog0
   /// (legs ≈ 0.97), so 0.25 cut every true leg pair of cat0 → dog0. With the distance-profile vote
   /// factor and `VotingOptions::icd_power` 1.5 the wider test no longer lets turned families win.
   /// Measured (4 translated copies, mean thesis strict over the categories, ICD power 1): 0.25 →
   /// 0.964, 0.28 → 0.958, 0.30 → 0.964 (quadruped-cross 0.89 → 0.93, recall 0.79 → 0.96; shrec-ant
-  /// 0.89 → 0.84); with ICD power 1.5, 0.30 → 0.968 (shrec-ant 0.88).
-  double centricity_tolerance = 0.30;
+  /// 0.89 → 0.84); with ICD power 1.5, 0.30 → 0.968 (shrec-ant 0.88). With the final session-7
+  /// defaults 0.30, 0.33 and 0.35 give identical harness figures (0.970), and 0.35 also matches the
+  /// README demo (CGAL cow → camel; the cow's front legs 0.65 against the camel's 0.91) the right
+  /// way round: 7 of 8 matches as expected, against 0 of 5 (turned by 180°) at 0.30.
+  double centricity_tolerance = 0.35;
   double trunk_tolerance = 0.5;              ///< ε_T of eq. 3.2; default 0.5
   /// The trunk test applies only when the two shapes' core shares (core-path length / skeleton
   /// length) differ by at most this relative difference (2, the largest possible, = always).
