@@ -31,6 +31,19 @@ Eigen::VectorXd face_areas(const TriangleMesh& mesh) {
   return a;
 }
 
+Eigen::VectorXd vertex_areas(const TriangleMesh& mesh) {
+  Eigen::VectorXd a = Eigen::VectorXd::Zero(mesh.V.rows());
+  for (int f = 0; f < mesh.F.rows(); ++f) {
+    const int i0 = mesh.F(f, 0), i1 = mesh.F(f, 1), i2 = mesh.F(f, 2);
+    const Eigen::Vector3d p0 = mesh.V.row(i0).transpose();
+    const double third = (mesh.V.row(i1).transpose() - p0).cross(mesh.V.row(i2).transpose() - p0).norm() / 6.0;
+    a[i0] += third;
+    a[i1] += third;
+    a[i2] += third;
+  }
+  return a;
+}
+
 double surface_area(const TriangleMesh& mesh) { return face_areas(mesh).sum(); }
 
 }  // namespace symcorr

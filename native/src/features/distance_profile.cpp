@@ -15,11 +15,7 @@ Eigen::MatrixXd distance_profiles(const TriangleMesh& mesh, const Eigen::MatrixX
   if (D.rows() != mesh.n_vertices())
     throw InvalidInputError("distance profile: " + std::to_string(D.rows()) + " distance rows for " +
                             std::to_string(mesh.n_vertices()) + " vertices");
-  // Vertex areas: a third of each incident triangle.
-  Eigen::VectorXd area = Eigen::VectorXd::Zero(mesh.n_vertices());
-  const Eigen::VectorXd fa = face_areas(mesh);
-  for (int f = 0; f < mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) area[mesh.F(f, k)] += fa[f] / 3.0;
+  const Eigen::VectorXd area = vertex_areas(mesh);
   const int B = o.bins;
   const double step = o.range / (B - 1);
   Eigen::MatrixXd out = Eigen::MatrixXd::Ones(D.cols(), B);

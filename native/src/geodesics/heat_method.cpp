@@ -3,8 +3,8 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
-#include <exception>
 #include <atomic>
+#include <exception>
 #include <limits>
 #include <mutex>
 #include <sstream>

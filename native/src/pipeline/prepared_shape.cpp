@@ -376,9 +376,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
       return Eigen::Vector3d(s.normalized());
     };
     const double centre_width = opt.orientation_centre_width * std::sqrt(std::max(0.0, areas.sum()));
-    Eigen::VectorXd vertex_area = Eigen::VectorXd::Zero(mesh.n_vertices());
-    for (int fi = 0; fi < mesh.n_faces(); ++fi)
-      for (int k = 0; k < 3; ++k) vertex_area[mesh.F(fi, k)] += areas[fi] / 3.0;
+    const Eigen::VectorXd vertex_area = vertex_areas(mesh);
     // Roots of the end features' limbs, for `root_handedness` (see PreparedShape).
     std::vector<Eigen::Vector3d> root(F, Eigen::Vector3d::Constant(kNaN));
     Eigen::Vector3d root_origin = Eigen::Vector3d::Zero();

@@ -65,22 +65,6 @@ constexpr int kSampleBlock = 256;      // samples per rank update (H block stays
 
 [[noreturn]] void fail(const std::string& msg) { throw InvalidInputError("intersection configuration: " + msg); }
 
-/// Lumped barycentric vertex areas (one third of each incident face area).
-Eigen::VectorXd vertex_areas(const TriangleMesh& mesh) {
-  Eigen::VectorXd a = Eigen::VectorXd::Zero(mesh.n_vertices());
-  for (int f = 0; f < mesh.n_faces(); ++f) {
-    const int i0 = mesh.F(f, 0), i1 = mesh.F(f, 1), i2 = mesh.F(f, 2);
-    const Eigen::Vector3d p0 = mesh.V.row(i0).transpose();
-    const Eigen::Vector3d e1 = mesh.V.row(i1).transpose() - p0;
-    const Eigen::Vector3d e2 = mesh.V.row(i2).transpose() - p0;
-    const double third = e1.cross(e2).norm() / 6.0;
-    a[i0] += third;
-    a[i1] += third;
-    a[i2] += third;
-  }
-  return a;
-}
-
 /// Vertex graph of the faces in compressed rows (an edge shared by two faces appears twice:
 /// harmless for Dijkstra).
 struct EdgeGraph {

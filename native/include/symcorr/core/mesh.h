@@ -34,4 +34,7 @@ double surface_area(const TriangleMesh& mesh);
 /// Per-face area, #F.
 Eigen::VectorXd face_areas(const TriangleMesh& mesh);
 
+/// Per-vertex area, #V: a third of each incident face (0 for unreferenced vertices).
+Eigen::VectorXd vertex_areas(const TriangleMesh& mesh);
+
 }  // namespace symcorr
