@@ -17,6 +17,10 @@ Read from ``<data>/pairs.tsv`` (category, source, target, ground-truth column). 
 (``--categories faust,tosca-noniso`` or ``dense`` or ``all``). The issue's cross-class humans
 (david0, michael0, victoria0, gorilla1) are completed to all six combinations: the three not in
 pairs.tsv are added (marked "+") with the landmark files of the same meshes in pairs.tsv.
+Each SHREC'07 category is completed the same way to every pair of its meshes (source = the lower
+number: human 1-4, ant 81-84, ..., six pairs each; ``--listed-pairs`` keeps only the two of
+pairs.tsv). Two pairs per category are too few to tell a method from luck: the completion showed
+SHREC human 1 -> 4 matched as its mirror image while every listed pair was right.
 Every mesh is prepared once per mode (``symcorr.prepare``) and reused by all its pairs; every
 (pair, mode) is matched with ``symcorr.match(P, Q, mode=..., orientation=True)``.
 
@@ -219,7 +223,12 @@ def read_pairs(data):
     return rows
 
 
-def build_jobs(data, categories, quick):
+def mesh_number(path):
+    digits = "".join(c for c in os.path.basename(path) if c.isdigit())
+    return (int(digits) if digits else -1, path)
+
+
+def build_jobs(data, categories, quick, shrec_all_pairs=True):
     rows = read_pairs(data)
     jobs = [Job(*r) for r in rows]
     # --- complete the cross-class humans of the issue to all combinations
@@ -244,6 +253,21 @@ def build_jobs(data, categories, quick):
         if not os.path.exists(os.path.join(data, sym)):
             continue
         jobs.append(Job("human-cross", a, b, "landmarks %s %s %s" % (lm_of[a], lm_of[b], sym), extra=True))
+    # --- complete each SHREC'07 category to all pairs of its meshes (source = lower number)
+    if shrec_all_pairs:
+        by_cat = {}
+        for cat, s, t, spec in rows:
+            toks = spec.split()
+            if cat.startswith("shrec-") and toks[0] in ("landmarks", "octopus"):
+                d = by_cat.setdefault(cat, {"form": toks[0], "lm": {}, "sym": toks[3] if len(toks) > 3 else None})
+                d["lm"].setdefault(s, toks[1])
+                d["lm"].setdefault(t, toks[2])
+        for cat, d in by_cat.items():
+            for a, b in itertools.combinations(sorted(d["lm"], key=mesh_number), 2):
+                if (a, b) in have:
+                    continue
+                spec = "%s %s %s" % (d["form"], d["lm"][a], d["lm"][b]) + (" " + d["sym"] if d["sym"] else "")
+                jobs.append(Job(cat, a, b, spec, extra=True))
     # --- composites: from the pairs.tsv row of each base human
     for kind, base in COMPOSITES:
         row = next((r for r in rows if r[1] == base and r[0] in ("tosca-intra", "shrec-human")), None)
@@ -858,6 +882,8 @@ def main(argv=None):
     ap.add_argument("--out-md")
     ap.add_argument("--out-json")
     ap.add_argument("--quick", action="store_true", help="wolf0-1, cat0-1, shrec 1-2, 381-382, one composite")
+    ap.add_argument("--listed-pairs", action="store_true",
+                    help="SHREC'07 categories: only the pairs of pairs.tsv (default: every pair of the category's meshes)")
     ap.add_argument("--self-check", action="store_true", help="only the ground-truth self-check (identity etc.)")
     ap.add_argument("--no-orientation", action="store_true", help="match with the orientation test off")
     ap.add_argument("--rho", type=float, default=E.RHO, help="landmark radius, × sqrt(area) (default 0.1)")
@@ -916,7 +942,8 @@ def main(argv=None):
             if args.out_json:
                 json.dump({"format": "symcorr.evaluate/1", "self_check": sc}, open(args.out_json, "w"), indent=1)
             return 0 if sc["ok"] else 1
-        jobs = build_jobs(args.data, [c for c in args.categories.split(",") if c], args.quick)
+        jobs = build_jobs(args.data, [c for c in args.categories.split(",") if c], args.quick,
+                          shrec_all_pairs=not args.listed_pairs)
         log("evaluate: %d pairs × %d modes, data %s, symcorr module %s" % (
             len(jobs), len(modes), args.data, os.path.dirname(symcorr.__file__)))
         all_rows = []

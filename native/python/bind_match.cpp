@@ -86,6 +86,9 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
     else if (key == "canonical_candidate_axes") o.canonical_form.candidate_axes = static_cast<int>(x);
     else if (key == "canonical_max_decided_axis") o.canonical_form.max_decided_axis = static_cast<int>(x);
+    else if (key == "canonical_checks") {  // 0: no check forms; else keep the default sample counts
+      if (x == 0) o.canonical_form.check_samples.clear();
+    }
     else if (key == "orientation_min_chirality") o.orientation_min_chirality = x;
     else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
@@ -258,11 +261,12 @@ void bind_match(py::module_& m) {
         d["third_axis"] = c.third_axis;
         d["volume_ratio"] = c.volume_ratio;
         d["decided"] = c.decided;
+        d["checks"] = static_cast<int>(c.checks.size());
         return d;
       },
       py::arg("vertices"), py::arg("faces"), py::arg("samples") = 32, py::arg("min_volume_ratio") = 0.5,
       "Oriented canonical form of a mesh (embedding/oriented_canonical_form.h): dict with positions (#V x 3), "
-      "centroid, samples, third_axis, volume_ratio, decided.");
+      "centroid, samples, third_axis, volume_ratio, decided, checks (number of check forms).");
   m.def(
       "_explain",
       [](const PreparedShape& P, const PreparedShape& Q, const std::vector<std::pair<int, int>>& pairs,

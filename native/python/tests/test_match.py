@@ -184,3 +184,35 @@ def test_distance_profiles_pair_mirror_images(symcorr, demo):
     assert (r["match_pairs"][:, 0] == r["match_pairs"][:, 1]).all()
     # Shapes prepared with different sampling still match (the factor is then left out).
     assert len(symcorr.match(A, B)["matches"]) > 0
+
+
+def test_reported_handedness_does_not_depend_on_the_canonical_sample_count(symcorr, data_dir):
+    """SHREC'07 human 3 (arms out): 32 farthest-point samples put its canonical form's third axis on
+    the split of the arms, 40 on the torso's thickness, and the chirality of hand/foot triples
+    flipped with it. With the check forms (CanonicalFormOptions::check_samples) a triple keeps a
+    handedness only when every sampling agrees, so 32 and 36 main samples report no opposite signs."""
+    import itertools
+    import os
+
+    V, F = symcorr.read_mesh(os.path.join(data_dir, "shrec07", "3.off"))
+    skel = symcorr.extract_skeleton(V, F)[0]
+    shapes = [symcorr.prepare((V, F), skeleton=skel, options={"canonical_samples": k}) for k in (32, 36)]
+    plain = [symcorr.prepare((V, F), skeleton=skel, options={"canonical_samples": k, "canonical_checks": 0})
+             for k in (32, 36)]
+    nodes = shapes[0].orientation_nodes
+    assert list(shapes[1].orientation_nodes) == list(nodes) and len(nodes) >= 5
+
+    def signs(a, b):
+        same = opposite = 0
+        for t in itertools.combinations(nodes, 3):
+            x, y = a.handedness(*t), b.handedness(*t)
+            if x != 0 and y != 0:
+                same += (x > 0) == (y > 0)
+                opposite += (x > 0) != (y > 0)
+        return same, opposite
+
+    same, opposite = signs(*shapes)
+    assert opposite == 0 and same >= 2, (same, opposite)
+    # Without the checks the two samplings contradict each other (what the checks are for).
+    plain_same, plain_opposite = signs(*plain)
+    assert plain_opposite > 0, (plain_same, plain_opposite)

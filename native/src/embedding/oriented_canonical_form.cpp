@@ -33,40 +33,16 @@ std::vector<double> component_areas(const TriangleMesh& mesh, const FaceComponen
   return comp_area;
 }
 
-// The oriented canonical form of component `comp` (steps 1-5 of the file comment).
-OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMethodSolver& heat,
-                                        const CanonicalFormOptions& o, const FaceComponents& comps,
-                                        const Eigen::VectorXd& fa, int comp) {
+// Steps 2-5 of the file comment from the first `K` farthest-point samples of `base` (its
+// `samples` and `in_component` set; `Dc` their distance columns, at least K of them).
+OrientedCanonicalForm embed_samples(const TriangleMesh& mesh, const CanonicalFormOptions& o, const Eigen::VectorXd& fa,
+                                    const OrientedCanonicalForm& base, const Eigen::MatrixXd& Dc, int K) {
   OrientedCanonicalForm out;
   const int n = mesh.n_vertices();
   out.positions = RowMatrixX3d::Zero(n, 3);
-  out.in_component.assign(n, false);
-  out.component = comp;
-  if (n < 4 || mesh.n_faces() < 4) return out;
-  int first = -1;
-  for (int v = 0; v < n && first < 0; ++v)
-    if (comps.vertex_component[v] == comp) first = v;
-  if (first < 0) return out;
-  for (int v = 0; v < n; ++v) out.in_component[v] = comps.vertex_component[v] == comp;
-
-  // Farthest-point samples; the first is the vertex farthest from `first`.
-  const int K = std::max(4, o.samples);
-  Eigen::MatrixXd Dc(n, K);  // distance columns of the samples
-  Eigen::VectorXd mind = heat.distance(first);
-  auto farthest = [&](const Eigen::VectorXd& d) {
-    int best = -1;
-    for (int v = 0; v < n; ++v)
-      if (out.in_component[v] && std::isfinite(d[v]) && (best < 0 || d[v] > d[best])) best = v;
-    return best;
-  };
-  for (int k = 0; k < K; ++k) {
-    const int s = farthest(mind);
-    if (s < 0) return out;
-    out.samples.push_back(s);
-    Dc.col(k) = heat.distance(s);
-    mind = k == 0 ? Eigen::VectorXd(Dc.col(0)) : Eigen::VectorXd(mind.cwiseMin(Dc.col(k)));
-  }
-
+  out.in_component = base.in_component;
+  out.component = base.component;
+  out.samples.assign(base.samples.begin(), base.samples.begin() + K);
   // Classical MDS of the samples.
   Eigen::MatrixXd G2(K, K);
   for (int i = 0; i < K; ++i)
@@ -99,7 +75,7 @@ OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMeth
   Eigen::MatrixXd Y = Eigen::MatrixXd::Zero(n, used);
   for (int v = 0; v < n; ++v) {
     if (!out.in_component[v]) continue;
-    Eigen::RowVectorXd delta = Dc.row(v).array().square();
+    Eigen::RowVectorXd delta = Dc.row(v).head(K).array().square();
     if (!delta.allFinite()) continue;
     Y.row(v) = -0.5 * (delta - mean.transpose()) * Lsharp.leftCols(used);
   }
@@ -139,6 +115,54 @@ OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMeth
   return out;
 }
 
+// The oriented canonical form of component `comp` (steps 1-5 of the file comment), with its
+// check forms (`CanonicalFormOptions::check_samples`) from the first samples of the same sequence.
+OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMethodSolver& heat,
+                                        const CanonicalFormOptions& o, const FaceComponents& comps,
+                                        const Eigen::VectorXd& fa, int comp) {
+  OrientedCanonicalForm out;
+  const int n = mesh.n_vertices();
+  out.positions = RowMatrixX3d::Zero(n, 3);
+  out.in_component.assign(n, false);
+  out.component = comp;
+  if (n < 4 || mesh.n_faces() < 4) return out;
+  int first = -1;
+  for (int v = 0; v < n && first < 0; ++v)
+    if (comps.vertex_component[v] == comp) first = v;
+  if (first < 0) return out;
+  for (int v = 0; v < n; ++v) out.in_component[v] = comps.vertex_component[v] == comp;
+
+  // Farthest-point samples; the first is the vertex farthest from `first`. Farthest-point
+  // sampling is greedy, so the first K samples of a longer sequence are the K-sample sequence.
+  const int K = std::max(4, o.samples);
+  int K_all = K;
+  for (int k : o.check_samples) K_all = std::max(K_all, k);
+  Eigen::MatrixXd Dc(n, K_all);  // distance columns of the samples
+  Eigen::VectorXd mind = heat.distance(first);
+  auto farthest = [&](const Eigen::VectorXd& d) {
+    int best = -1;
+    for (int v = 0; v < n; ++v)
+      if (out.in_component[v] && std::isfinite(d[v]) && (best < 0 || d[v] > d[best])) best = v;
+    return best;
+  };
+  for (int k = 0; k < K_all; ++k) {
+    const int s = farthest(mind);
+    if (s < 0) break;
+    out.samples.push_back(s);
+    Dc.col(k) = heat.distance(s);
+    mind = k == 0 ? Eigen::VectorXd(Dc.col(0)) : Eigen::VectorXd(mind.cwiseMin(Dc.col(k)));
+  }
+  if (static_cast<int>(out.samples.size()) < K) {
+    out.samples.clear();
+    return out;
+  }
+  OrientedCanonicalForm form = embed_samples(mesh, o, fa, out, Dc, K);
+  for (int k : o.check_samples)
+    if (k >= 4 && k != K && k <= static_cast<int>(out.samples.size()))
+      form.checks.push_back(embed_samples(mesh, o, fa, out, Dc, k));
+  return form;
+}
+
 }  // namespace
 
 std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& mesh, const HeatMethodSolver& heat,
@@ -165,6 +189,16 @@ std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& 
 OrientedCanonicalForm oriented_canonical_form(const TriangleMesh& mesh, const HeatMethodSolver& heat,
                                               const CanonicalFormOptions& o) {
   return oriented_canonical_forms(mesh, heat, o, 2.0).front();  // a share above 1: the largest only
+}
+
+double stable_canonical_chirality(const OrientedCanonicalForm& form, int a, int b, int c) {
+  const double h = canonical_chirality(form, a, b, c);
+  for (const OrientedCanonicalForm& check : form.checks) {
+    if (!check.decided) continue;
+    const double x = canonical_chirality(check, a, b, c);
+    if (x == 0.0 || (x > 0) != (h > 0)) return 0.0;
+  }
+  return h;
 }
 
 double canonical_chirality(const OrientedCanonicalForm& form, int a, int b, int c) {

@@ -438,13 +438,13 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
           const int fa = ends[i], fb = ends[j], fc = ends[k];
           put_triple_in(S.root_handedness, fa, fb, fc, thresholded(root_chirality(fa, fb, fc)));
           if (canonical) {
-            // Chirality in the oriented canonical form; below the threshold: 0 (not used), else
-            // scaled so that it passes the search's confidence check.
+            // Chirality in the oriented canonical form; below the threshold or not the same in the
+            // check forms: 0 (not used), else scaled so that it passes the search's confidence check.
             const int va = S.features[fa].surface_vertex, vb = S.features[fb].surface_vertex,
                       vc = S.features[fc].surface_vertex;
             const int k = form_of[va];
             double h = k >= 0 && form_of[vb] == k && form_of[vc] == k && forms[k].decided
-                           ? canonical_chirality(forms[k], va, vb, vc)
+                           ? stable_canonical_chirality(forms[k], va, vb, vc)
                            : 0.0;
             h = thresholded(h);
             if (S.orientation_flipped) h = -h;

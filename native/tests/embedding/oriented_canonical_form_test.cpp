@@ -170,3 +170,53 @@ TEST(OrientedCanonicalFormTest, every_large_component_gets_its_own_frame) {
   EXPECT_TRUE(only[0].in_component[n + 1]);
   EXPECT_FALSE(only[0].in_component[0]);
 }
+
+TEST(OrientedCanonicalFormTest, check_forms_reuse_the_first_samples_of_one_sequence) {
+  const TriangleMesh m = make_quadruped();
+  const OrientedCanonicalForm P = oriented_canonical_form(m, HeatMethodSolver(m));
+  const std::vector<int> counts = CanonicalFormOptions{}.check_samples;
+  ASSERT_EQ(P.checks.size(), counts.size());
+  for (size_t c = 0; c < counts.size(); ++c) {
+    const OrientedCanonicalForm& Q = P.checks[c];
+    ASSERT_EQ(static_cast<int>(Q.samples.size()), counts[c]);
+    // Farthest-point sampling is greedy: a shorter sequence is a prefix of a longer one.
+    const size_t common = std::min(Q.samples.size(), P.samples.size());
+    for (size_t i = 0; i < common; ++i) EXPECT_EQ(Q.samples[i], P.samples[i]) << "check " << c << " sample " << i;
+    EXPECT_TRUE(Q.decided);
+    EXPECT_TRUE(Q.checks.empty());
+  }
+  CanonicalFormOptions none;
+  none.check_samples.clear();
+  const OrientedCanonicalForm R = oriented_canonical_form(m, HeatMethodSolver(m), none);
+  EXPECT_TRUE(R.checks.empty());
+  EXPECT_EQ(R.samples, P.samples);
+  EXPECT_EQ(R.third_axis, P.third_axis);
+}
+
+TEST(OrientedCanonicalFormTest, stable_chirality_needs_the_same_sign_in_every_check_form) {
+  const TriangleMesh m = make_quadruped();
+  OrientedCanonicalForm P = oriented_canonical_form(m, HeatMethodSolver(m));
+  ASSERT_FALSE(P.checks.empty());
+  const double min_chirality = 0.05;
+  const auto& s = P.samples;
+  int stable = 0, total = 0;
+  for (size_t i = 0; i + 2 < s.size(); i += 2) {
+    const double h = canonical_chirality(P, s[i], s[i + 1], s[i + 2]);
+    const double k = stable_canonical_chirality(P, s[i], s[i + 1], s[i + 2]);
+    EXPECT_TRUE(k == 0.0 || k == h);  // the main form's value or nothing
+    if (std::abs(h) >= min_chirality) ++total;
+    if (k != 0.0) ++stable;
+  }
+  EXPECT_GT(stable, total / 2) << "a quadruped's frame is stable over the sample counts";
+  // A check form whose third axis is mirrored contradicts every confident triple.
+  P.checks[0].positions.col(2) = -P.checks[0].positions.col(2);
+  P.checks[0].centroid[2] = -P.checks[0].centroid[2];
+  for (size_t i = 0; i + 2 < s.size(); i += 2)
+    EXPECT_EQ(stable_canonical_chirality(P, s[i], s[i + 1], s[i + 2]), 0.0) << i;
+  // An undecided check form has no say.
+  P.checks[0].decided = false;
+  for (size_t i = 0; i + 2 < s.size(); i += 2) {
+    const double k = stable_canonical_chirality(P, s[i], s[i + 1], s[i + 2]);
+    EXPECT_TRUE(k == 0.0 || k == canonical_chirality(P, s[i], s[i + 1], s[i + 2]));
+  }
+}

@@ -28,6 +28,8 @@
 ///    axis (ratio 0.90–0.95). Quadrupeds use the third (0.97–0.99).
 /// 5. The chosen axis is negated when V_signed < 0. The frame is *decided* when the ratio is at
 ///    least `min_volume_ratio` and the axis is not later than `max_decided_axis`.
+/// 6. Check forms: steps 2–5 again from the first 24, 28, 36 and 40 samples of the same sequence
+///    (`check_samples`). `stable_canonical_chirality` keeps a triple's sign only when they agree.
 ///
 /// Measured (32 samples) on the ground-truth feature correspondences of the 18 TOSCA harness
 /// pairs, triples of orientation features with |normalized det| ≥ 0.05 on both shapes: the signs
@@ -55,6 +57,17 @@ struct CanonicalFormOptions {
   /// harness (4 copies) shrec-ant 0.79 → 0.89, every other category unchanged (octopus 121, index 6,
   /// stays at 1.00), mean over the categories 0.922 → 0.932.
   int max_decided_axis = 5;
+  /// Sample counts of the check forms built from the first samples of the same farthest-point
+  /// sequence (`OrientedCanonicalForm::checks`, `stable_canonical_chirality`); empty = none.
+  /// Default {24, 28, 36, 40}. A few samples more or less can move a form's third axis from the
+  /// body's thickness to the split of two limbs (SHREC human 3 and 4: 32 samples gave the arms'
+  /// axis, 40 the thickness), and the chirality of a triple then flips. Measured on the landmarks
+  /// of SHREC humans 1–4 (toes, heels, middle fingers, elbows, top of head; triples with
+  /// |chirality| ≥ 0.05 on both shapes, 6 shape pairs): 32 samples alone agree on 165 triples and
+  /// disagree on 48; 24 alone 149 / 49; 40 alone 163 / 0; stable over {24, 32, 40} 39 / 0.
+  /// Harness over all six pairs per SHREC category (4 copies): shrec-human 0.80 → 0.93 and the
+  /// same at 36 main samples (without checks 24 / 32 / 40 samples gave 0.79 / 0.80 / 0.97).
+  std::vector<int> check_samples = {24, 28, 36, 40};
 };
 
 /// Result of `oriented_canonical_form`.
@@ -67,6 +80,7 @@ struct OrientedCanonicalForm {
   int third_axis = 2;             ///< index of the eigen-direction used as the third axis
   double volume_ratio = 0.0;      ///< V_signed / V_abs after the fix (≥ 0)
   bool decided = false;           ///< volume_ratio ≥ min_volume_ratio
+  std::vector<OrientedCanonicalForm> checks;  ///< forms from other sample counts (`CanonicalFormOptions::check_samples`)
 };
 
 /// \brief Build the oriented canonical form of `mesh` with the heat-method solver `heat` of the
@@ -91,5 +105,10 @@ std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& 
 /// Chirality of three embedded points: det[y_a − o, y_b − o, y_c − o] / (|y_a − o| |y_b − o| |y_c − o|)
 /// in [−1, 1] (0 when a point coincides with the centroid).
 double canonical_chirality(const OrientedCanonicalForm& form, int vertex_a, int vertex_b, int vertex_c);
+
+/// \brief `canonical_chirality` in `form` when every decided check form
+/// (`OrientedCanonicalForm::checks`) gives the triple the same sign; otherwise 0 (the triple's
+/// handedness depends on the sampling). Undecided check forms have no say.
+double stable_canonical_chirality(const OrientedCanonicalForm& form, int vertex_a, int vertex_b, int vertex_c);
 
 }  // namespace symcorr
