@@ -160,7 +160,13 @@ struct SearchOptions {
   std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true, true}};
                                              ///< per-test switch (index = PruneTest)
   long long max_tree_nodes = 300000;         ///< node budget; the search stops and reports when hit
-  int max_candidates = 4000;                 ///< keep at most this many leaves (lowest ICD first)
+  /// Keep at most this many leaves (lowest ICD first). Default 20 000 since session 8 (4000 before):
+  /// a shape with a group of mutually symmetric parts (the eight legs of an octopus) has thousands of
+  /// equally good leg permutations, and with 4000 the leaves that match every leg fell out of the
+  /// store (SHREC octopus recall 0.94, electors 0.98). Harness (4 copies, six pairs per SHREC
+  /// category): 8000 → octopus recall 0.94, 12 000 → 0.96, 20 000 → 0.98; no other category moves.
+  /// Octopus matching mean 30.6 → 37.2 ms, max 45.9 → 61.0 ms.
+  int max_candidates = 20000;
   int null_slack = 1;                        ///< branch and bound slack (matches below the best so far)
   int min_matches = 2;                       ///< leaves with fewer matches are dropped
   /// Leaves with fewer matches than this × the longest leaf found so far are dropped before their ICD
