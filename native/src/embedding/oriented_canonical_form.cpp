@@ -34,8 +34,9 @@ std::vector<double> component_areas(const TriangleMesh& mesh, const FaceComponen
 }
 
 // Steps 2-5 of the file comment from the first `K` farthest-point samples of `base` (its
-// `samples` and `in_component` set; `Dc` their distance columns, at least K of them).
-OrientedCanonicalForm embed_samples(const TriangleMesh& mesh, const CanonicalFormOptions& o, const Eigen::VectorXd& fa,
+// `samples` and `in_component` set; `Dc` their distance columns, at least K of them); `va` the
+// vertex areas (weights of the centroid).
+OrientedCanonicalForm embed_samples(const TriangleMesh& mesh, const CanonicalFormOptions& o, const Eigen::VectorXd& va,
                                     const OrientedCanonicalForm& base, const Eigen::MatrixXd& Dc, int K) {
   OrientedCanonicalForm out;
   const int n = mesh.n_vertices();
@@ -97,10 +98,6 @@ OrientedCanonicalForm embed_samples(const TriangleMesh& mesh, const CanonicalFor
   out.volume_ratio = std::abs(best_ratio);
   out.decided = out.volume_ratio >= o.min_volume_ratio && best_k <= o.max_decided_axis;
   // Positions and the area-weighted centroid.
-  Eigen::VectorXd va = Eigen::VectorXd::Zero(n);
-  for (int f = 0; f < mesh.n_faces(); ++f)
-    if (std::isfinite(fa[f]))
-      for (int c = 0; c < 3; ++c) va[mesh.F(f, c)] += fa[f] / 3.0;
   double wsum = 0.0;
   Eigen::RowVector3d acc = Eigen::RowVector3d::Zero();
   for (int v = 0; v < n; ++v) {
@@ -119,7 +116,7 @@ OrientedCanonicalForm embed_samples(const TriangleMesh& mesh, const CanonicalFor
 // check forms (`CanonicalFormOptions::check_samples`) from the first samples of the same sequence.
 OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMethodSolver& heat,
                                         const CanonicalFormOptions& o, const FaceComponents& comps,
-                                        const Eigen::VectorXd& fa, int comp) {
+                                        const Eigen::VectorXd& va, int comp) {
   OrientedCanonicalForm out;
   const int n = mesh.n_vertices();
   out.positions = RowMatrixX3d::Zero(n, 3);
@@ -156,10 +153,10 @@ OrientedCanonicalForm form_of_component(const TriangleMesh& mesh, const HeatMeth
     out.samples.clear();
     return out;
   }
-  OrientedCanonicalForm form = embed_samples(mesh, o, fa, out, Dc, K);
+  OrientedCanonicalForm form = embed_samples(mesh, o, va, out, Dc, K);
   for (int k : o.check_samples)
     if (k >= 4 && k != K && k <= static_cast<int>(out.samples.size()))
-      form.checks.push_back(embed_samples(mesh, o, fa, out, Dc, k));
+      form.checks.push_back(embed_samples(mesh, o, va, out, Dc, k));
   return form;
 }
 
@@ -171,6 +168,7 @@ std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& 
   const FaceComponents comps = face_components(mesh);
   const Eigen::VectorXd fa = face_areas(mesh);
   const std::vector<double> area = component_areas(mesh, comps, fa);
+  const Eigen::VectorXd va = vertex_areas(mesh);  // once for the forms and their check forms
   std::vector<int> held(area.size(), 0);
   for (int v : points)
     if (v >= 0 && v < mesh.n_vertices() && comps.vertex_component[v] >= 0) ++held[comps.vertex_component[v]];
@@ -181,7 +179,7 @@ std::vector<OrientedCanonicalForm> oriented_canonical_forms(const TriangleMesh& 
   for (int c : order) {
     if (!(area[c] >= min_area_share * area[order[0]]) && c != order[0]) break;
     if (!points.empty() && held[c] < 3) continue;
-    forms.push_back(form_of_component(mesh, heat, o, comps, fa, c));
+    forms.push_back(form_of_component(mesh, heat, o, comps, va, c));
   }
   return forms;
 }
