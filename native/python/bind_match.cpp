@@ -63,6 +63,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "part_share") o.search.part_share_tolerance = x;
     else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
     else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));
+    else if (key == "tip_junctions_match_ends") o.search.tip_junctions_match_ends = x != 0;
     else if (key == "min_length_ratio") o.voting.min_length_ratio = x;
     else if (key == "profile_scale") o.voting.profile_scale = x;
     else if (key == "icd_power") o.voting.icd_power = x;
@@ -99,6 +100,8 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
+    else if (key == "tip_stub_factor") o.tip_junctions.stub_factor = x;
+    else if (key == "tip_limb_factor") o.tip_junctions.limb_factor = x;
     else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;
     else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
     else if (key == "ic_junction_rings") o.ic_junction_rings = x != 0;
@@ -162,6 +165,8 @@ void bind_match(py::module_& m) {
       .def_property_readonly("core_paths", [](const PreparedShape& s) { return s.structure.core_paths; },
                              "symmetry axes / core paths as skeleton node sequences")
       .def_property_readonly("core_nodes", [](const PreparedShape& s) { return s.structure.core_nodes; })
+      .def_property_readonly("tip_junctions", [](const PreparedShape& s) { return s.tip_junction; },
+                             "#F bool: junction features that end a limb and may match an end feature")
       .def_property_readonly("node_symmetry_score", [](const PreparedShape& s) { return s.symmetry.node_score; },
                              "#N junction-span votes per skeleton node")
       .def_property_readonly("symmetry_groups", [](const PreparedShape& s) { return s.symmetry.groups; })

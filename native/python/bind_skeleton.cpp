@@ -94,7 +94,8 @@ void bind_skeleton(py::module_& m) {
       "extract_skeleton",
       [](const py::object& V, const py::object& F, const std::string& proxy, int target_vertices,
          double spur_ratio, double merge_ratio, double min_component_area_ratio, bool medially_centered,
-         double quality, int max_iterations, const py::object& progress, bool canonical_frame) {
+         double quality, int max_iterations, const py::object& progress, bool canonical_frame,
+         double tip_stub_factor) {
         const TriangleMesh mesh = mesh_from_arrays(V, F);
         SkeletonOptions opt;
         if (proxy == "auto") opt.proxy_mode = ProxyMode::Auto;
@@ -103,6 +104,7 @@ void bind_skeleton(py::module_& m) {
         opt.proxy_target_vertices = target_vertices;
         opt.cleanup.spur_length_ratio = spur_ratio;
         opt.cleanup.merge_length_ratio = merge_ratio;
+        opt.cleanup.tip_stub_radius_factor = tip_stub_factor;
         opt.min_component_area_ratio = min_component_area_ratio;
         opt.mcf.is_medially_centered = medially_centered;
         opt.mcf.quality_speed_tradeoff = quality;
@@ -141,6 +143,7 @@ void bind_skeleton(py::module_& m) {
       py::arg("spur_ratio") = 0.01, py::arg("merge_ratio") = 0.004, py::arg("min_component_area_ratio") = 0.01,
       py::arg("medially_centered") = true, py::arg("quality") = 0.1, py::arg("max_iterations") = 500,
       py::arg("progress") = py::none(), py::arg("canonical_frame") = false,
+      py::arg("tip_stub_factor") = SkeletonCleanupOptions{}.tip_stub_radius_factor,
       "Extract the curve skeleton; returns (Skeleton, info dict with timings_ms, messages, components).");
 }
 

@@ -226,6 +226,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   S.group.assign(F, -1);
   S.core_feature.assign(F, -1);
   S.closest_junction.assign(F, -1);
+  S.tip_junction = find_tip_junctions(sk, S.features, S.symmetry.links, opt.tip_junctions);
   for (int f = 0; f < F; ++f) {
     const int v = S.features[f].node;
     const int p = S.structure.part[v];

@@ -8,8 +8,13 @@ namespace symcorr::detail {
 
 
 bool test_kind(const SearchContext& c, int p, int q) {
-  const bool kinds = c.P.features[p].kind == c.Q.features[q].kind ||
-                     (c.P.features[p].kind != NodeKind::End && c.Q.features[q].kind != NodeKind::End);
+  const NodeKind kp = c.P.features[p].kind, kq = c.Q.features[q].kind;
+  // A tip junction (a hand whose fingers the skeleton resolved as stubs) may match an end.
+  auto tip = [&c](const PreparedShape& S, int f) {
+    return c.opt.tip_junctions_match_ends && f < static_cast<int>(S.tip_junction.size()) && S.tip_junction[f];
+  };
+  const bool kinds = kp == kq || (kp != NodeKind::End && kq != NodeKind::End) ||
+                     (kp == NodeKind::End && tip(c.Q, q)) || (kq == NodeKind::End && tip(c.P, p));
   if (!kinds) return false;
   // Sub-skeletons must have a comparable share of their skeleton's length: a prop cut off
   // by a weak connecter (a small share) does not match a limb of a one-piece figure.

@@ -82,6 +82,26 @@ struct WorkGraph {
   }
 };
 
+// A tip junction: all of its branches but one end at end nodes, each of those is
+// shorter than `max_stub`, and the one other branch (the limb) is at least `min_limb`
+// long. It is the end of a limb (a hand or a paw) whose fingers or claws the skeleton
+// resolved as short spurs; a hip with two legs or a chest whose arms were cut short
+// is not one.
+bool is_tip_junction(const WorkGraph& g, int j, double max_stub, double min_limb) {
+  int inner = 0;
+  double limb = 0.0;
+  for (int first : g.adj[j]) {
+    const WorkGraph::Chain ch = g.walk(j, first);
+    if (!ch.ok || g.degree(ch.end) != 1) {
+      ++inner;
+      limb = ch.length;
+    } else if (ch.length >= max_stub) {
+      return false;
+    }
+  }
+  return inner == 1 && limb >= min_limb;
+}
+
 }  // namespace
 
 CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D,
@@ -166,7 +186,10 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
       for (int x : sp.nodes)
         for (int v : verts_of[x])
           extent = std::max(extent, (mesh.V.row(v).transpose() - g.pos[cur]).norm());
-      if (sp.length < spur_len || extent < o.spur_radius_factor * rad[cur]) spurs.push_back(std::move(sp));
+      const bool tip_stub = o.tip_stub_radius_factor > 0 &&
+                            is_tip_junction(g, cur, o.tip_stub_radius_factor * rad[cur], o.tip_limb_radius_factor * rad[cur]);
+      if (sp.length < spur_len || extent < o.spur_radius_factor * rad[cur] || tip_stub)
+        spurs.push_back(std::move(sp));
     }
     if (spurs.empty()) break;
     std::sort(spurs.begin(), spurs.end(), [](const Spur& a, const Spur& b) {

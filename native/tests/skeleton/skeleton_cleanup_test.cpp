@@ -66,3 +66,89 @@ TEST(SkeletonCleanupTest, long_branches_survive_and_radius_rule_applies) {
   EXPECT_EQ(symcorr::test::count_kind(s, NodeKind::End), 3);
   EXPECT_EQ(s.n_nodes(), 15);
 }
+
+namespace {
+
+// A trunk 0..10 along x. Node 5 carries an arm (nodes 11..14 up y) that ends in a hand
+// junction 14 with two stubby fingers (15, 16, lengths 0.57 and 0.71). Node 8 carries a
+// short but real branch (17, length 0.8) beside the long trunk ends. Every node has one
+// surface point 0.6 away, so every radius is 0.6.
+Skeleton arm_with_stubby_hand(TriangleMesh& mesh) {
+  std::vector<Eigen::RowVector3d> p;
+  for (int i = 0; i <= 10; ++i) p.emplace_back(i * 1.0, 0, 0);
+  for (int i = 1; i <= 4; ++i) p.emplace_back(5, i * 1.0, 0);  // 11..14
+  p.emplace_back(5.4, 4.4, 0);                                  // 15
+  p.emplace_back(4.5, 4.5, 0);                                  // 16
+  p.emplace_back(8, -0.8, 0);                                   // 17
+  Skeleton s;
+  s.positions.resize(static_cast<Eigen::Index>(p.size()), 3);
+  for (size_t i = 0; i < p.size(); ++i) s.positions.row(static_cast<Eigen::Index>(i)) = p[i];
+  for (int i = 0; i < 10; ++i) s.edges.push_back({i, i + 1});
+  s.edges.push_back({5, 11});
+  for (int i = 11; i < 14; ++i) s.edges.push_back({i, i + 1});
+  s.edges.push_back({14, 15});
+  s.edges.push_back({14, 16});
+  s.edges.push_back({8, 17});
+  mesh.V.resize(s.n_nodes(), 3);
+  for (int i = 0; i < s.n_nodes(); ++i) mesh.V.row(i) = s.positions.row(i) + Eigen::RowVector3d(0, 0, 0.6);
+  mesh.F.resize(1, 3);
+  mesh.F << 0, 1, 2;
+  for (int i = 0; i < s.n_nodes(); ++i) s.vertex_node.push_back(i);
+  normalize_skeleton(s);
+  update_node_radii(s, mesh);
+  return s;
+}
+
+SkeletonCleanupOptions only_tip_rule(double factor) {
+  SkeletonCleanupOptions o;
+  o.merge_length_ratio = 0.0;
+  o.spur_length_ratio = 0.0;
+  o.spur_radius_factor = 0.0;
+  o.junction_merge_factor = 0.0;
+  o.tip_stub_radius_factor = factor;
+  return o;
+}
+
+}  // namespace
+
+TEST(SkeletonCleanupTest, stubby_hand_becomes_one_end_and_body_branches_stay) {
+  TriangleMesh mesh;
+  Skeleton s = arm_with_stubby_hand(mesh);
+  ASSERT_EQ(symcorr::test::count_kind(s, NodeKind::Junction), 3);  // 5, 8, 14
+  ASSERT_EQ(symcorr::test::count_kind(s, NodeKind::End), 5);       // 0, 10, 15, 16, 17
+  const CleanupStats st = cleanup_skeleton(s, mesh, 10.0, only_tip_rule(1.5));  // stubs < 0.9
+  EXPECT_EQ(st.removed_spurs, 1);  // the shorter finger; the longer one is the hand's end now
+  EXPECT_EQ(symcorr::test::count_kind(s, NodeKind::Junction), 2);
+  EXPECT_EQ(symcorr::test::count_kind(s, NodeKind::End), 4);
+  // The kept finger (16, the longer) is an end; the removed finger's point went to the hand node.
+  bool longer_kept = false;
+  for (int i = 0; i < s.n_nodes(); ++i)
+    if ((s.positions.row(i) - Eigen::RowVector3d(4.5, 4.5, 0)).norm() < 1e-9)
+      longer_kept = s.kind[i] == NodeKind::End;
+  EXPECT_TRUE(longer_kept);
+  EXPECT_LT((s.positions.row(s.vertex_node[15]) - Eigen::RowVector3d(5, 4, 0)).norm(), 1e-9);
+  // Node 8's short branch (0.8 < 0.9) survives: node 8's other end branch (to 10) is long.
+  bool branch_kept = false;
+  for (int i = 0; i < s.n_nodes(); ++i)
+    if ((s.positions.row(i) - Eigen::RowVector3d(8, -0.8, 0)).norm() < 1e-9) branch_kept = true;
+  EXPECT_TRUE(branch_kept);
+}
+
+TEST(SkeletonCleanupTest, tip_rule_needs_every_stub_short_and_can_be_switched_off) {
+  TriangleMesh mesh;
+  Skeleton s = arm_with_stubby_hand(mesh);
+  // 1.0 × 0.6: the 0.71 finger is not a stub, so the hand is not a tip junction.
+  EXPECT_EQ(cleanup_skeleton(s, mesh, 10.0, only_tip_rule(1.0)).removed_spurs, 0);
+  EXPECT_EQ(symcorr::test::count_kind(s, NodeKind::Junction), 3);
+  Skeleton t = arm_with_stubby_hand(mesh);
+  EXPECT_EQ(cleanup_skeleton(t, mesh, 10.0, only_tip_rule(0.0)).removed_spurs, 0);
+  EXPECT_EQ(t.n_nodes(), 18);
+  // A junction that does not end a long limb is no tip: the arm (4) is shorter than 10 × 0.6.
+  Skeleton u = arm_with_stubby_hand(mesh);
+  SkeletonCleanupOptions o = only_tip_rule(1.5);
+  o.tip_limb_radius_factor = 10.0;
+  EXPECT_EQ(cleanup_skeleton(u, mesh, 10.0, o).removed_spurs, 0);
+  o.tip_limb_radius_factor = 6.0;
+  Skeleton w = arm_with_stubby_hand(mesh);
+  EXPECT_EQ(cleanup_skeleton(w, mesh, 10.0, o).removed_spurs, 1);
+}

@@ -58,6 +58,9 @@ struct PrepareOptions {
   /// which both shapes share), falling back to the largest of all when none has a partner; false
   /// divides by the largest of all (thesis), which one long unpaired branch (a tail) dominates.
   bool trunk_by_paired = true;
+  /// Tip junctions (`find_tip_junctions`: a junction ending a limb whose other links are stubby
+  /// fingers) may match an end node in the search's kind test; `stub_factor` 0 = off.
+  TipJunctionRule tip_junctions;
   /// Orientation test: a junction feature with a symmetric partner that is not a core node (a hand
   /// with fingers at the far end of an arm) takes part in handedness triples like an end; default on.
   bool orientation_paired_junctions = true;
@@ -106,6 +109,7 @@ struct PreparedShape {
   std::vector<double> trunk;                 ///< #F normalized trunk distance (NaN without a dominating core)
   double core_share = 0.0;                   ///< core-path length / skeleton length (NaN without a core path)
   std::vector<int> closest_junction;         ///< #F closest junction feature (-1 if none)
+  std::vector<bool> tip_junction;            ///< #F junction that ends a limb and may match an end (find_tip_junctions)
   std::vector<int> partner;                  ///< #F symmetric partner feature (-1 if none)
   std::vector<int> symmetry_core;            ///< #F feature id of the node's symmetry core (-1 if none)
   std::vector<int> group;                    ///< #F group-similarity id (-1 if none)

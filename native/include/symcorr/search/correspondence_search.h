@@ -53,6 +53,8 @@ struct SearchOptions {
   MatchMode mode = MatchMode::Thesis;        ///< method; default thesis
   bool partial = true;                       ///< allow matching a feature to nothing; default on
   bool match_kinds = true;                   ///< only junction↔junction and end↔end; default on
+  bool tip_junctions_match_ends = true;      ///< ... except that a tip junction (PreparedShape::tip_junction, a hand
+                                             ///<     with stubby fingers) may match an end; default on (off in electors mode)
   double part_share_tolerance = 0.5;         ///< kind test also compares the features' sub-skeleton length shares; default 0.5
   /// ε_C of eq. 3.1; default 0.35 (session 7; 0.25 until then). Centricity is normalized by the
   /// sub-skeleton's most eccentric node, a long tail on TOSCA cat0 (legs ≈ 0.73) and a paw on dog0
