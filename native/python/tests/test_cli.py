@@ -25,6 +25,8 @@ def test_bad_option_is_usage_error(cli, tmp_path):
     assert run(cli, "skeleton").returncode == 1
     assert run(cli, "skeleton", "a.off", "--target-vertices", "abc").returncode == 1
     assert run(cli, "skeleton", "a.off", "--bogus").returncode == 1
+    r = run(cli, "skeleton", "a.off", "--tip-stub", "-1")
+    assert r.returncode == 1 and "--tip-stub" in r.stderr
 
 
 def test_point_cloud_is_exit_code_2(cli, tmp_path):
