@@ -2,36 +2,44 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
+
 #include "skeleton_test_util.h"
 
 using namespace symcorr;
 
 namespace {
 
-// A straight trunk 0..10 along x with a long branch at node 5 and a tiny spur at node 3;
-// nodes 7 and 8 are nearly coincident.
-Skeleton trunk_with_spur(TriangleMesh& mesh) {
-  std::vector<Eigen::RowVector3d> p;
-  for (int i = 0; i <= 10; ++i) p.emplace_back(i * 1.0, 0, 0);
-  p[8] = Eigen::RowVector3d(7.001, 0, 0);  // near-duplicate of node 7 (9 still at 9)
-  for (int i = 1; i <= 4; ++i) p.emplace_back(5, i * 1.0, 0);  // branch nodes 11..14
-  p.emplace_back(3, 0.15, 0);                                   // spur node 15
+// Nodes `p` joined as a trunk 0–1–…–10 with a branch 5–11–12–13–14, plus `extra` edges. Each
+// node gets one surface point `offset` away (so every radius is `offset`).
+Skeleton trunk_and_branch(const std::vector<Eigen::RowVector3d>& p, const std::vector<std::array<int, 2>>& extra,
+                          double offset, TriangleMesh& mesh) {
   Skeleton s;
   s.positions.resize(static_cast<Eigen::Index>(p.size()), 3);
   for (size_t i = 0; i < p.size(); ++i) s.positions.row(static_cast<Eigen::Index>(i)) = p[i];
   for (int i = 0; i < 10; ++i) s.edges.push_back({i, i + 1});
   s.edges.push_back({5, 11});
   for (int i = 11; i < 14; ++i) s.edges.push_back({i, i + 1});
-  s.edges.push_back({3, 15});
-  // One surface point per node, at distance 0.3 from it.
+  for (const auto& e : extra) s.edges.push_back({e[0], e[1]});
   mesh.V.resize(s.n_nodes(), 3);
-  for (int i = 0; i < s.n_nodes(); ++i) mesh.V.row(i) = s.positions.row(i) + Eigen::RowVector3d(0, 0, 0.3);
+  for (int i = 0; i < s.n_nodes(); ++i) mesh.V.row(i) = s.positions.row(i) + Eigen::RowVector3d(0, 0, offset);
   mesh.F.resize(1, 3);
   mesh.F << 0, 1, 2;
   for (int i = 0; i < s.n_nodes(); ++i) s.vertex_node.push_back(i);
   normalize_skeleton(s);
   update_node_radii(s, mesh);
   return s;
+}
+
+// A straight trunk 0..10 along x with a long branch at node 5 and a tiny spur at node 3;
+// nodes 7 and 8 are nearly coincident. Surface points 0.3 from their nodes.
+Skeleton trunk_with_spur(TriangleMesh& mesh) {
+  std::vector<Eigen::RowVector3d> p;
+  for (int i = 0; i <= 10; ++i) p.emplace_back(i * 1.0, 0, 0);
+  p[8] = Eigen::RowVector3d(7.001, 0, 0);  // near-duplicate of node 7 (9 still at 9)
+  for (int i = 1; i <= 4; ++i) p.emplace_back(5, i * 1.0, 0);  // branch nodes 11..14
+  p.emplace_back(3, 0.15, 0);                                   // spur node 15
+  return trunk_and_branch(p, {{3, 15}}, 0.3, mesh);
 }
 
 }  // namespace
@@ -80,23 +88,7 @@ Skeleton arm_with_stubby_hand(TriangleMesh& mesh) {
   p.emplace_back(5.4, 4.4, 0);                                  // 15
   p.emplace_back(4.5, 4.5, 0);                                  // 16
   p.emplace_back(8, -0.8, 0);                                   // 17
-  Skeleton s;
-  s.positions.resize(static_cast<Eigen::Index>(p.size()), 3);
-  for (size_t i = 0; i < p.size(); ++i) s.positions.row(static_cast<Eigen::Index>(i)) = p[i];
-  for (int i = 0; i < 10; ++i) s.edges.push_back({i, i + 1});
-  s.edges.push_back({5, 11});
-  for (int i = 11; i < 14; ++i) s.edges.push_back({i, i + 1});
-  s.edges.push_back({14, 15});
-  s.edges.push_back({14, 16});
-  s.edges.push_back({8, 17});
-  mesh.V.resize(s.n_nodes(), 3);
-  for (int i = 0; i < s.n_nodes(); ++i) mesh.V.row(i) = s.positions.row(i) + Eigen::RowVector3d(0, 0, 0.6);
-  mesh.F.resize(1, 3);
-  mesh.F << 0, 1, 2;
-  for (int i = 0; i < s.n_nodes(); ++i) s.vertex_node.push_back(i);
-  normalize_skeleton(s);
-  update_node_radii(s, mesh);
-  return s;
+  return trunk_and_branch(p, {{14, 15}, {14, 16}, {8, 17}}, 0.6, mesh);
 }
 
 SkeletonCleanupOptions only_tip_rule(double factor) {
