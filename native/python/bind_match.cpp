@@ -100,6 +100,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
+    else if (key == "trunk_min_pairs") o.trunk_min_pairs = static_cast<int>(x);
     else if (key == "tip_stub_factor") o.tip_junctions.stub_factor = x;
     else if (key == "tip_limb_factor") o.tip_junctions.limb_factor = x;
     else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;

@@ -51,6 +51,25 @@ TEST(TrunkNormalizationTest, paired_limbs_set_the_scale_not_a_long_tail) {
   EXPECT_LT(max_paired_trunk(T), 0.9);
 }
 
+TEST(TrunkNormalizationTest, too_few_pairs_fall_back_to_the_largest_of_all) {
+  PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
+  const PreparedShape S = prepare_shape(long_tailed_quadruped(), o);
+  ASSERT_GT(max_paired_trunk(S), 0.0);
+  // More pairs required than the quadruped has: every core path falls back to the thesis's
+  // normalization, exactly as with trunk_by_paired off.
+  o.trunk_min_pairs = 10;
+  const PreparedShape few = prepare_shape(long_tailed_quadruped(), o);
+  o.trunk_min_pairs = 2;
+  o.trunk_by_paired = false;
+  const PreparedShape thesis = prepare_shape(long_tailed_quadruped(), o);
+  ASSERT_EQ(few.trunk.size(), thesis.trunk.size());
+  for (size_t f = 0; f < few.trunk.size(); ++f) {
+    if (std::isfinite(thesis.trunk[f])) EXPECT_DOUBLE_EQ(few.trunk[f], thesis.trunk[f]);
+    else EXPECT_FALSE(std::isfinite(few.trunk[f]));
+  }
+  EXPECT_LT(max_paired_trunk(few), 0.9);  // the tail sets the scale again
+}
+
 TEST(TrunkNormalizationTest,
      orientation_nodes_are_the_ends_and_paired_non_core_junctions) {
   const PreparedShape S = prepare_shape(

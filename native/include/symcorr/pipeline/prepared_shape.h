@@ -58,6 +58,10 @@ struct PrepareOptions {
   /// which both shapes share), falling back to the largest of all when none has a partner; false
   /// divides by the largest of all (thesis), which one long unpaired branch (a tail) dominates.
   bool trunk_by_paired = true;
+  /// ... only when the core path dominates at least this many symmetric pairs of features; with fewer
+  /// the largest of all is used. One pair is one limb's length, and a short limb then puts every other
+  /// feature near 2 (SHREC ant 83 copy 1, whose symmetry found one pair). Default 2.
+  int trunk_min_pairs = 2;
   /// Tip junctions (`find_tip_junctions`: a junction ending a limb whose other links are stubby
   /// fingers) may match an end node in the search's kind test; `stub_factor` 0 = off.
   TipJunctionRule tip_junctions;
