@@ -62,6 +62,35 @@ TEST(ExplainCorrespondenceTest, a_junction_matched_to_an_end_is_rejected_by_the_
     EXPECT_NE(x.failed_test, static_cast<int>(PruneTest::Kind));
 }
 
+TEST(ExplainCorrespondenceTest, a_tip_junction_may_match_an_end_unless_switched_off) {
+  // Flag a junction of a copy of the humanoid as a tip junction (a hand with stubby fingers): the
+  // kind test then lets it match an end of the other shape, in either direction.
+  const PreparedShape& P = humanoid();
+  int junction = -1, end = -1;
+  for (int f = 0; f < P.n_features(); ++f) {
+    if (P.features[f].kind == NodeKind::Junction && junction < 0) junction = f;
+    if (P.features[f].kind == NodeKind::End && end < 0) end = f;
+  }
+  ASSERT_GE(junction, 0);
+  ASSERT_GE(end, 0);
+  PreparedShape T = P;
+  T.tip_junction.assign(T.n_features(), false);
+  T.tip_junction[junction] = true;
+  auto kind_failures = [&](const PreparedShape& A, const PreparedShape& B, int a, int b, const SearchOptions& o) {
+    int n = 0;
+    for (const auto& x : explain_correspondence(A, B, {{a, b}}, o)) n += x.failed_test == static_cast<int>(PruneTest::Kind);
+    return n;
+  };
+  SearchOptions o;
+  EXPECT_EQ(kind_failures(T, P, junction, end, o), 0);
+  EXPECT_EQ(kind_failures(P, T, end, junction, o), 0);
+  EXPECT_EQ(kind_failures(P, P, junction, end, o), 1);  // unflagged: still rejected
+  o.tip_junctions_match_ends = false;                    // electors mode's setting
+  EXPECT_EQ(kind_failures(T, P, junction, end, o), 1);
+  EXPECT_EQ(MatchOptions::for_mode(MatchMode::Electors).search.tip_junctions_match_ends, false);
+  EXPECT_EQ(MatchOptions::for_mode(MatchMode::Thesis).search.tip_junctions_match_ends, true);
+}
+
 TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_incomparable_cores) {
   // A copy of the humanoid whose trunk distances are all doubled fails the trunk test somewhere
   // on the identity; when its core share is also made very different and
