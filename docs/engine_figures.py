@@ -4,8 +4,9 @@
 usage: PYTHONPATH=build/python python3 docs/engine_figures.py DEMO_DIR OUT_DIR
 DEMO_DIR holds quadruped.obj and humanoid.obj from `symcorr demo --out DEMO_DIR`.
 Writes OUT_DIR/symmetry_humanoid.png, symmetry_quadruped.png, match_humanoid.png,
-canonical_form.png (the oriented canonical form of the orientation test) and distance_profile.png
-(the geodesic distance profiles of the vote factor), from generated shapes only.
+canonical_form.png (the oriented canonical form of the orientation test), distance_profile.png
+(the geodesic distance profiles of the vote factor) and tip_junction.png (hands with stubby fingers
+against plain hands), from generated shapes only.
 """
 import os
 import sys
@@ -189,6 +190,39 @@ def distance_profile_figure(path, out):
     plt.close(fig)
 
 
+def tip_junction_figure(out):
+    """The generated humanoid with stubby hands (palm and two short fingers) against the plain one."""
+    V, F = symcorr.make_shape("humanoid_stubby_hands", palm=0.065, finger=0.17)
+    V2, F2 = symcorr.make_shape("humanoid")
+    A = symcorr.prepare((V, F), name="stubby hands")
+    B = symcorr.prepare((V2, F2), name="plain")
+    r = symcorr.match(A, B)
+    off = np.array([2.0, 0, 0])
+    fig, ax = plt.subplots(figsize=(8, 4.6), dpi=110)
+    mesh_points(ax, V)
+    mesh_points(ax, V2, off)
+    PA, _ = draw_skeleton(ax, A.skeleton)
+    draw_skeleton(ax, B.skeleton, offset=off)
+    feats = np.asarray(A.feature_nodes)
+    tips = [f for f, t in enumerate(A.tip_junctions) if t]
+    ax.scatter(PA[feats[tips], 0], PA[feats[tips], 2], s=90, facecolors="none", edgecolors="red", lw=2,
+               zorder=5, label="tip junction (may match an end)")
+    sa, sb = np.asarray(A.surface_vertices), np.asarray(B.surface_vertices)
+    cmap = plt.get_cmap("tab10")
+    for i, (s_, t) in enumerate(r["match_pairs"]):
+        p, q = V[sa[s_]], V2[sb[t]] + off
+        ax.plot([p[0], q[0]], [p[2], q[2]], c=cmap(i % 10), lw=1.2)
+        ax.scatter([p[0], q[0]], [p[2], q[2]], color=cmap(i % 10), s=18, zorder=4)
+    ax.legend(loc="upper right", fontsize=8)
+    ax.set_aspect("equal")
+    ax.axis("off")
+    ax.set_title(f"{len(tips)} tip junctions (red circles); {len(r['matches'])} matches: one hand's junction is "
+                 "matched to the plain hand's end, the other hand by one of its fingers", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(out)
+    plt.close(fig)
+
+
 def main():
     demo, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
@@ -197,6 +231,7 @@ def main():
     match_figure(os.path.join(demo, "humanoid.obj"), os.path.join(out, "match_humanoid.png"))
     canonical_form_figure(os.path.join(out, "canonical_form.png"))
     distance_profile_figure(os.path.join(demo, "quadruped.obj"), os.path.join(out, "distance_profile.png"))
+    tip_junction_figure(os.path.join(out, "tip_junction.png"))
 
 
 if __name__ == "__main__":
