@@ -64,6 +64,21 @@ def symmetry_figure(path, out, title):
     plt.close(fig)
 
 
+def draw_match(ax, V, A, V2, B, result, off):
+    """Both shapes side by side (the target shifted by `off`), their skeletons and one link per match."""
+    mesh_points(ax, V)
+    mesh_points(ax, V2, off)
+    PA, _ = draw_skeleton(ax, A.skeleton)
+    draw_skeleton(ax, B.skeleton, offset=off)
+    sa, sb = np.asarray(A.surface_vertices), np.asarray(B.surface_vertices)
+    cmap = plt.get_cmap("tab10")
+    for i, (s, t) in enumerate(result["match_pairs"]):
+        p, q = V[sa[s]], V2[sb[t]] + off
+        ax.plot([p[0], q[0]], [p[2], q[2]], c=cmap(i % 10), lw=1.5)
+        ax.scatter([p[0], q[0]], [p[2], q[2]], color=cmap(i % 10), s=25, zorder=4)
+    return PA
+
+
 def match_figure(path, out):
     V, F = symcorr.read_mesh(path)
     # Target: the same shape with the arms lowered would be nicer; here the mirrored copy
@@ -76,16 +91,7 @@ def match_figure(path, out):
     r = symcorr.match(A, B)
     off = np.array([2.2, 0, 0])
     fig, ax = plt.subplots(figsize=(8, 5), dpi=110)
-    mesh_points(ax, V)
-    mesh_points(ax, V2, off)
-    draw_skeleton(ax, A.skeleton)
-    draw_skeleton(ax, B.skeleton, offset=off)
-    sa, sb = np.asarray(A.surface_vertices), np.asarray(B.surface_vertices)
-    cmap = plt.get_cmap("tab10")
-    for i, (s, t) in enumerate(r["match_pairs"]):
-        p, q = V[sa[s]], V2[sb[t]] + off
-        ax.plot([p[0], q[0]], [p[2], q[2]], c=cmap(i % 10), lw=1.5)
-        ax.scatter([p[0], q[0]], [p[2], q[2]], color=cmap(i % 10), s=25, zorder=4)
+    draw_match(ax, V, A, V2, B, r, off)
     ax.set_aspect("equal")
     ax.axis("off")
     ax.set_title(f"{len(r['matches'])} matches (thesis mode, orientation test on): links join "
@@ -199,20 +205,11 @@ def tip_junction_figure(out):
     r = symcorr.match(A, B)
     off = np.array([2.0, 0, 0])
     fig, ax = plt.subplots(figsize=(8, 4.6), dpi=110)
-    mesh_points(ax, V)
-    mesh_points(ax, V2, off)
-    PA, _ = draw_skeleton(ax, A.skeleton)
-    draw_skeleton(ax, B.skeleton, offset=off)
+    PA = draw_match(ax, V, A, V2, B, r, off)
     feats = np.asarray(A.feature_nodes)
     tips = [f for f, t in enumerate(A.tip_junctions) if t]
     ax.scatter(PA[feats[tips], 0], PA[feats[tips], 2], s=90, facecolors="none", edgecolors="red", lw=2,
                zorder=5, label="tip junction (may match an end)")
-    sa, sb = np.asarray(A.surface_vertices), np.asarray(B.surface_vertices)
-    cmap = plt.get_cmap("tab10")
-    for i, (s_, t) in enumerate(r["match_pairs"]):
-        p, q = V[sa[s_]], V2[sb[t]] + off
-        ax.plot([p[0], q[0]], [p[2], q[2]], c=cmap(i % 10), lw=1.2)
-        ax.scatter([p[0], q[0]], [p[2], q[2]], color=cmap(i % 10), s=18, zorder=4)
     ax.legend(loc="upper right", fontsize=8)
     ax.set_aspect("equal")
     ax.axis("off")

@@ -15,6 +15,13 @@ namespace {
 
 const PreparedShape& humanoid() { return test::prepared_humanoid(); }
 
+// The first feature of `kind` (-1 if none).
+int first_feature(const PreparedShape& P, NodeKind kind) {
+  for (int f = 0; f < P.n_features(); ++f)
+    if (P.features[f].kind == kind) return f;
+  return -1;
+}
+
 // Pairs of the identity correspondence P → Q whose walk through the search fails the spatial test.
 int spatial_failures(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) {
   std::vector<std::pair<int, int>> identity;
@@ -45,11 +52,7 @@ TEST(ExplainCorrespondenceTest, identity_passes_every_test_in_search_order) {
 
 TEST(ExplainCorrespondenceTest, a_junction_matched_to_an_end_is_rejected_by_the_kind_test) {
   const PreparedShape& P = humanoid();
-  int junction = -1, end = -1;
-  for (int f = 0; f < P.n_features(); ++f) {
-    if (P.features[f].kind == NodeKind::Junction && junction < 0) junction = f;
-    if (P.features[f].kind == NodeKind::End && end < 0) end = f;
-  }
+  const int junction = first_feature(P, NodeKind::Junction), end = first_feature(P, NodeKind::End);
   ASSERT_GE(junction, 0);
   ASSERT_GE(end, 0);
   const auto v = explain_correspondence(P, P, {{junction, end}, {end, junction}, {-1, 3}, {junction, 0}});
@@ -66,11 +69,7 @@ TEST(ExplainCorrespondenceTest, a_tip_junction_may_match_an_end_unless_switched_
   // Flag a junction of a copy of the humanoid as a tip junction (a hand with stubby fingers): the
   // kind test then lets it match an end of the other shape, in either direction.
   const PreparedShape& P = humanoid();
-  int junction = -1, end = -1;
-  for (int f = 0; f < P.n_features(); ++f) {
-    if (P.features[f].kind == NodeKind::Junction && junction < 0) junction = f;
-    if (P.features[f].kind == NodeKind::End && end < 0) end = f;
-  }
+  const int junction = first_feature(P, NodeKind::Junction), end = first_feature(P, NodeKind::End);
   ASSERT_GE(junction, 0);
   ASSERT_GE(end, 0);
   PreparedShape T = P;
