@@ -38,7 +38,7 @@ void bind_shapes(py::module_& m) {
         return arrays(mesh);
       },
       py::arg("name"), py::arg("voxel_size") = 0.02, py::arg("limbs") = 0, py::arg("palm") = 0.065,
-      py::arg("finger") = 0.09,
+      py::arg("finger") = 0.17,
       "Generated closed test shape as (vertices, faces): quadruped, humanoid, humanoid_feet, humanoid_stubby_hands, octopus, limbed, torus, "
       "double_torus, stick. `limbs` sets the leg count of octopus / limbed; `palm` and `finger` the hands of "
       "humanoid_stubby_hands.");
