@@ -174,6 +174,15 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
       std::vector<int> nodes;
     };
     std::vector<Spur> spurs;
+    // Whether a junction is a tip junction, once per junction and pass (its spurs share the answer).
+    std::map<int, bool> tip_of;
+    auto tip_junction = [&](int j) {
+      auto it = tip_of.find(j);
+      if (it == tip_of.end())
+        it = tip_of.emplace(j, is_tip_junction(g, j, o.tip_stub_radius_factor * rad[j],
+                                               o.tip_limb_radius_factor * rad[j])).first;
+      return it->second;
+    };
     for (int s = 0; s < n; ++s) {
       if (!g.alive[s] || g.degree(s) != 1) continue;
       const WorkGraph::Chain ch = g.walk(s, *g.adj[s].begin());
@@ -186,8 +195,7 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
       for (int x : sp.nodes)
         for (int v : verts_of[x])
           extent = std::max(extent, (mesh.V.row(v).transpose() - g.pos[cur]).norm());
-      const bool tip_stub = o.tip_stub_radius_factor > 0 &&
-                            is_tip_junction(g, cur, o.tip_stub_radius_factor * rad[cur], o.tip_limb_radius_factor * rad[cur]);
+      const bool tip_stub = o.tip_stub_radius_factor > 0 && tip_junction(cur);
       if (sp.length < spur_len || extent < o.spur_radius_factor * rad[cur] || tip_stub)
         spurs.push_back(std::move(sp));
     }
