@@ -52,7 +52,7 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     ``progress(stage, fraction)`` is called as the stages advance (skeleton stages, then "prepare").
     ``options`` overrides numeric preparation options by name: orientation_centre_width,
     min_scoping_core_share, unity_length_tolerance, trunk_by_paired, orientation_paired_junctions,
-    ic_sigma_ratio, ic_junction_rings (see PrepareOptions in prepared_shape.h).
+    ic_sigma_ratio, ic_junction_rings (see PrepareOptions in pipeline/prepare_shape.h).
     """
     if isinstance(mesh, str):
         name = name or mesh

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "symcorr/pipeline/prepared_shape.h"
+#include "symcorr/pipeline/prepare_shape.h"
 #include "symcorr/refine/sa_iteration.h"
 #include "symcorr/search/correspondence_search.h"
 #include "symcorr/voting/weighted_voting.h"

@@ -19,7 +19,7 @@
 #include <utility>
 #include <vector>
 
-#include "symcorr/pipeline/prepared_shape.h"
+#include "symcorr/prepared/prepared_shape.h"
 
 namespace symcorr {
 

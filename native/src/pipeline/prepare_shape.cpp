@@ -1,4 +1,4 @@
-#include "symcorr/pipeline/prepared_shape.h"
+#include "symcorr/pipeline/prepare_shape.h"
 
 #include "symcorr/embedding/oriented_canonical_form.h"
 
