@@ -127,3 +127,48 @@ def test_transfer_rig_needs_an_armature(addon):
     bpy.ops.symcorr.match_selected()
     with pytest.raises(RuntimeError, match="no armature"):
         bpy.ops.symcorr.transfer_rig()
+
+
+def test_transfer_rig_scales_root_motion_to_the_target(addon):
+    """A walk's root translation on a body 1.5 times as large moves 1.5 times as far; rotations
+    and the source's own action stay as they were."""
+    from mathutils import Matrix
+
+    src = add_shape("humanoid_feet", "Src", voxel=0.03)
+    tgt = add_shape("humanoid_feet", "Big", voxel=0.035)
+    tgt.data.transform(Matrix.Scale(1.5, 4))  # the geometry is larger, not the object's scale
+    tgt.location = (4.0, 0.0, 0.0)
+    bpy.context.view_layer.update()
+    arm = rig_humanoid(src)
+    spine = arm.pose.bones["spine"]
+    spine.location = (0.0, 0.0, 0.0)
+    spine.keyframe_insert("location", frame=1)
+    spine.location = (0.0, 0.4, 0.1)  # bone-local: 0.4 along the spine, 0.1 forward
+    spine.keyframe_insert("location", frame=20)
+    spine.location = (0.0, 0.0, 0.0)
+    action = arm.animation_data.action
+    before = {(fc.data_path, fc.array_index): [tuple(k.co) for k in fc.keyframe_points] for fc in action.fcurves}
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.match_selected() == {"FINISHED"}
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
+    rig = bpy.data.objects["Big.rig"]
+    moved = rig.animation_data.action
+    assert moved is not action and moved.name == f"{action.name}.Big"
+    after = {(fc.data_path, fc.array_index): [tuple(k.co) for k in fc.keyframe_points] for fc in action.fcurves}
+    assert after == before  # the source's action is untouched
+    ratio = sum(b.length for b in rig.data.bones) / sum(b.length for b in arm.data.bones)
+    assert 1.35 < ratio < 1.65
+    for fc in moved.fcurves:
+        keys = [k.co[1] for k in fc.keyframe_points]
+        orig = [v for _, v in before[(fc.data_path, fc.array_index)]]
+        if fc.data_path == 'pose.bones["spine"].location':
+            assert np.allclose(keys, np.array(orig) * ratio, atol=1e-6)
+        else:  # the arm's rotation keys
+            assert np.allclose(keys, orig, atol=1e-6)
+    assert any(fc.data_path == 'pose.bones["spine"].location' and fc.array_index == 1 and
+               abs(fc.evaluate(20) - 0.4 * ratio) < 1e-3 for fc in moved.fcurves)
+    # running it again replaces the copy instead of piling up actions
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
+    assert len([a for a in bpy.data.actions if a.name.startswith(f"{action.name}.Big")]) == 1

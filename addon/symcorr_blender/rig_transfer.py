@@ -7,7 +7,9 @@ ring's centroid plus the joint's offset from its own ring centroid, scaled by th
 the two rings' spreads. The new armature ``<target>.rig`` is a copy of the source armature
 (bone names, hierarchy, rolls, constraints) with moved joints, placed at the target's
 transform; the target gets the source's vertex groups and an Armature modifier; the source
-rig's action, if any, is assigned to the new rig (bone-local rotations carry over as they are).
+rig's action, if any, goes to the new rig: bone-local rotations carry over as they are, and
+bone translations (root motion) are scaled by the size ratio of the two rigs (``rig_scale``), in
+a copy ``<action>.<target>`` when that ratio is not 1, so the source keeps its own action.
 """
 import numpy as np
 
@@ -39,6 +41,41 @@ def map_points(points, VS, VT, forward):
         scale = rt / rs if rs > 1e-12 else 1.0
         out.append(ct + (p - cs) * scale)
     return np.array(out).reshape(-1, 3)
+
+
+def rig_scale(source_bones, target_bones):
+    """Size ratio of two rigs with the same bones: summed bone lengths, target over source (1 if empty)."""
+    ls = sum(b.length for b in source_bones)
+    lt = sum(b.length for b in target_bones)
+    return lt / ls if ls > 1e-12 and lt > 1e-12 else 1.0
+
+
+def scaled_action(action, factor, name):
+    """``action`` with every bone translation key (``pose.bones[...].location``) times ``factor``.
+
+    Returns ``action`` itself when it has no translation keys or ``factor`` is 1 (within 1e-3);
+    otherwise a copy named ``name`` (replacing an earlier copy of that name)."""
+    import bpy
+
+    def is_translation(fc):
+        return fc.data_path.startswith("pose.bones[") and fc.data_path.endswith("].location")
+
+    if abs(factor - 1.0) <= 1e-3 or not any(is_translation(fc) for fc in action.fcurves):
+        return action
+    old = bpy.data.actions.get(name)
+    if old is not None and old is not action:
+        bpy.data.actions.remove(old)
+    copy = action.copy()
+    copy.name = name
+    for fc in copy.fcurves:
+        if not is_translation(fc):
+            continue
+        for kp in fc.keyframe_points:
+            kp.co[1] *= factor
+            kp.handle_left[1] *= factor
+            kp.handle_right[1] *= factor
+        fc.update()
+    return copy
 
 
 def transfer_rig(context, sc, source, target, result, weights=True, motion=True):
@@ -105,5 +142,7 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     mod.use_vertex_groups = True
     if motion and arm.animation_data is not None and arm.animation_data.action is not None:
         rig.animation_data_create()
-        rig.animation_data.action = arm.animation_data.action
+        action = arm.animation_data.action
+        factor = rig_scale(arm.data.bones, rig.data.bones)
+        rig.animation_data.action = scaled_action(action, factor, f"{action.name}.{target.name}")
     return rig, len(bones), groups
