@@ -388,6 +388,7 @@ SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const Skele
       res.cleanup.merged_nodes += st.merged_nodes;
       res.cleanup.removed_spurs += st.removed_spurs;
       res.cleanup.removed_nodes += st.removed_nodes;
+      res.cleanup.merged_junctions += st.merged_junctions;
       rep.nodes += ps.n_nodes();
       append_skeleton(all, ps);
     }
@@ -415,6 +416,19 @@ SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const Skele
   ScopedStageTimer t_refine(res.timings, "refine_map");
   refine_vertex_node_map(all, mesh);
   update_node_radii(all, mesh);
+  if (opt.cleanup.junction_merge_factor > 0 && opt.cleanup.merge_junctions_after_refinement) {
+    // The clean-up judged junction paths by radii from the contraction's vertex map; the refined
+    // map gives the branching regions their full radius, which can put two junctions of one
+    // region within the merge distance only now (SHREC octopus 124: link 0.9 × radius).
+    SkeletonCleanupOptions again;
+    again.merge_length_ratio = 0;
+    again.spur_length_ratio = 0;
+    again.spur_radius_factor = 0;
+    again.junction_merge_factor = opt.cleanup.junction_merge_factor;
+    const CleanupStats st = cleanup_skeleton(all, mesh, D, again);
+    res.cleanup.merged_junctions += st.merged_junctions;
+    if (st.merged_junctions > 0) update_node_radii(all, mesh);
+  }
   t_refine.stop();
   meter.report(1.0);
   res.skeleton = std::move(all);

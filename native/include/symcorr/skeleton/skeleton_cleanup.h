@@ -23,6 +23,8 @@ struct SkeletonCleanupOptions {
                                       ///<     is at least this × the junction radius long; default 3
   double junction_merge_factor = 1.0; ///< contract a path between two junctions shorter than this × the larger
                                       ///<     junction radius (one branching region = one junction); default 1.0
+  bool merge_junctions_after_refinement = true; ///< apply the junction merge once more after the vertex-map
+                                      ///<     refinement, with the refined radii (`extract_skeleton` only); default on
 };
 
 /// What the clean-up did.
