@@ -87,6 +87,9 @@ int cmd_skeleton(int argc, char** argv) {
     timings.merge(res.timings);
     log(verbose, "mesh: " + res.mesh_report.summary());
     for (const auto& m : res.messages) log(verbose, m);
+    log(verbose, "clean-up: " + std::to_string(res.cleanup.merged_nodes) + " short edges contracted, " +
+                     std::to_string(res.cleanup.removed_spurs) + " spurs (" + std::to_string(res.cleanup.removed_nodes) +
+                     " nodes) removed, " + std::to_string(res.cleanup.merged_junctions) + " junction pairs merged");
 
     SkeletonFileInfo info;
     info.mesh = mesh_path;

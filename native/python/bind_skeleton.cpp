@@ -137,6 +137,12 @@ void bind_skeleton(py::module_& m) {
           comps.append(d);
         }
         info["components"] = comps;
+        py::dict cleanup;
+        cleanup["merged_nodes"] = res.cleanup.merged_nodes;
+        cleanup["removed_spurs"] = res.cleanup.removed_spurs;
+        cleanup["removed_nodes"] = res.cleanup.removed_nodes;
+        cleanup["merged_junctions"] = res.cleanup.merged_junctions;
+        info["cleanup"] = cleanup;
         return py::make_tuple(res.skeleton, info);
       },
       py::arg("vertices"), py::arg("faces"), py::arg("proxy") = "auto", py::arg("target_vertices") = 3000,

@@ -85,6 +85,9 @@ def test_skeleton_of_generated_shape_from_cli_demo(symcorr, cli, tmp_path):
     assert sk.kinds.count("end") == 6
     assert len(sk.vertex_node) == len(V)
     assert set(info["timings_ms"]) >= {"validate", "contract"}
+    assert set(info["cleanup"]) == {"merged_nodes", "removed_spurs", "removed_nodes", "merged_junctions"}
+    assert all(v >= 0 for v in info["cleanup"].values())
+    assert info["cleanup"]["removed_nodes"] >= info["cleanup"]["removed_spurs"]
     # Same skeleton as the CLI wrote (determinism across processes).
     with open(out / "quadruped.skeleton.json") as f:
         cli_sk = json.load(f)
