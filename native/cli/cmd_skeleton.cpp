@@ -89,7 +89,7 @@ int cmd_skeleton(int argc, char** argv) {
     for (const auto& m : res.messages) log(verbose, m);
     log(verbose, "clean-up: " + std::to_string(res.cleanup.merged_nodes) + " short edges contracted, " +
                      std::to_string(res.cleanup.removed_spurs) + " spurs (" + std::to_string(res.cleanup.removed_nodes) +
-                     " nodes) removed, " + std::to_string(res.cleanup.merged_junctions) + " junction pairs merged");
+                     " nodes) removed, " + std::to_string(res.cleanup.merged_junctions) + " junction pair(s) merged");
 
     SkeletonFileInfo info;
     info.mesh = mesh_path;
