@@ -50,6 +50,7 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "orientation_roots_when_undecided") o.search.orientation_roots_when_undecided = x != 0;
     else if (key == "path_length") o.search.path_length_tolerance = x;
     else if (key == "path_radius") o.search.path_radius_tolerance = x;
+    else if (key == "path_radius_min_length") o.search.path_radius_min_length = x;
     else if (key == "part_consistency") o.search.part_consistency = x != 0;
     else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
     else if (key == "orientation_confidence") o.search.orientation_confidence = x;

@@ -232,3 +232,34 @@ TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_differently_broken
   o.trunk_same_core_count = false;
   EXPECT_GE(trunk_failures(o), 1);
 }
+
+TEST(ExplainCorrespondenceTest, path_radius_of_two_short_paths_is_not_compared) {
+  const PreparedShape& P = humanoid();
+  ASSERT_GE(P.n_features(), 3);
+  // Q: the same shape whose mean radius along the path between two features is three times P's.
+  PreparedShape Q = P;
+  const std::vector<int> order = search_order(P, MatchMode::Thesis);
+  const int f = order[0], g = order[1];
+  Q.path_radius(f, g) = Q.path_radius(g, f) = 3.0 * P.path_radius(f, g);
+  std::vector<std::pair<int, int>> identity;
+  for (int k = 0; k < P.n_features(); ++k) identity.push_back({k, k});
+  auto radius_failures = [&](const PreparedShape& A, const PreparedShape& B, const SearchOptions& o) {
+    int n = 0;
+    for (const auto& v : explain_correspondence(A, B, identity, o))
+      n += v.failed_test == static_cast<int>(PruneTest::PathRadius);
+    return n;
+  };
+  SearchOptions o;
+  o.path_radius_min_length = 0;
+  EXPECT_EQ(radius_failures(P, Q, o), 1);  // the thesis compares every path
+  // Both paths short (a share of the sub-skeleton below the threshold): a handful of nodes, not compared.
+  PreparedShape Ps = P, Qs = Q;
+  Ps.path_length(f, g) = Ps.path_length(g, f) = 0.01;
+  Qs.path_length(f, g) = Qs.path_length(g, f) = 0.01;
+  o.path_radius_min_length = 0.05;
+  EXPECT_EQ(radius_failures(Ps, Qs, o), 0);
+  // Paths long enough: compared again.
+  Qs.path_length(f, g) = Qs.path_length(g, f) = 0.2;
+  Ps.path_length(f, g) = Ps.path_length(g, f) = 0.2;
+  EXPECT_EQ(radius_failures(Ps, Qs, o), 1);
+}
