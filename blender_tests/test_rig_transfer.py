@@ -172,3 +172,13 @@ def test_transfer_rig_scales_root_motion_to_the_target(addon):
     select([src, tgt], tgt)
     assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
     assert len([a for a in bpy.data.actions if a.name.startswith(f"{action.name}.Big")]) == 1
+    # ... unless the artist uses that copy elsewhere: it is kept, and the new one gets another name
+    keeper = bpy.data.objects.new("Keeper", None)
+    bpy.context.scene.collection.objects.link(keeper)
+    keeper.animation_data_create()
+    keeper.animation_data.action = bpy.data.objects["Big.rig"].animation_data.action
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
+    copies = [a for a in bpy.data.actions if a.name.startswith(f"{action.name}.Big")]
+    assert len(copies) == 2 and keeper.animation_data.action in copies
+    assert bpy.data.objects["Big.rig"].animation_data.action is not keeper.animation_data.action

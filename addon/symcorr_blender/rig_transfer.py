@@ -54,7 +54,9 @@ def scaled_action(action, factor, name):
     """``action`` with every bone translation key (``pose.bones[...].location``) times ``factor``.
 
     Returns ``action`` itself when it has no translation keys or ``factor`` is 1 (within 1e-3);
-    otherwise a copy named ``name`` (replacing an earlier copy of that name)."""
+    otherwise a copy named ``name``. An earlier copy of that name is replaced when nothing uses it
+    any more (the rig it belonged to is replaced first); one still in use is kept, and Blender
+    gives the new copy a numbered name."""
     import bpy
 
     def is_translation(fc):
@@ -63,7 +65,7 @@ def scaled_action(action, factor, name):
     if abs(factor - 1.0) <= 1e-3 or not any(is_translation(fc) for fc in action.fcurves):
         return action
     old = bpy.data.actions.get(name)
-    if old is not None and old is not action:
+    if old is not None and old is not action and old.users == 0:
         bpy.data.actions.remove(old)
     copy = action.copy()
     copy.name = name
