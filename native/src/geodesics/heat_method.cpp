@@ -106,6 +106,10 @@ struct HeatMethodSolver::Fallback {
 };
 
 HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOptions& opts)
+    : HeatMethodSolver(mesh, opts, nullptr) {}
+
+HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOptions& opts,
+                                   std::shared_ptr<const LDLT> poisson)
     : opts_(opts), V_(mesh.V), F_(mesh.F), fallback_(std::make_shared<Fallback>()) {
   if (!(opts.time_factor > 0.0) || !std::isfinite(opts.time_factor))
     throw InvalidInputError("heat method: time_factor must be a positive finite number");
@@ -259,7 +263,9 @@ HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOpt
     poisson_of_compact_[c] = static_cast<int>(poisson_.size());
     poisson_.push_back(c);
   }
-  {
+  if (poisson) {
+    poisson_ldlt_ = std::move(poisson);  // the fallback solver: same mesh, same factor
+  } else {
     std::vector<Eigen::Triplet<double>> pt;
     pt.reserve(L.nonZeros());
     for (int col = 0; col < L.outerSize(); ++col)
@@ -270,7 +276,9 @@ HeatMethodSolver::HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOpt
     const int np = static_cast<int>(poisson_.size());
     SpMat P(np, np);
     P.setFromTriplets(pt.begin(), pt.end());
-    factor_or_throw(poisson_ldlt_, P, "Poisson");
+    auto factor = std::make_shared<LDLT>();
+    factor_or_throw(*factor, P, "Poisson");
+    poisson_ldlt_ = std::move(factor);
   }
 }
 
@@ -362,7 +370,7 @@ void HeatMethodSolver::solve_block(const std::vector<std::vector<int>>& groups, 
   const int np = static_cast<int>(poisson_.size());
   RowMat phi_p(np, k);
   for (int i = 0; i < np; ++i) phi_p.row(i) = div.row(poisson_[i]);
-  ldlt_solve_rows(poisson_ldlt_, phi_p);
+  ldlt_solve_rows(*poisson_ldlt_, phi_p);
   RowMat& phi = div;  // reuse: φ in compact numbering
   phi.setZero();
   for (int i = 0; i < np; ++i) phi.row(poisson_[i]) = phi_p.row(i);
@@ -410,7 +418,7 @@ void HeatMethodSolver::retry_broken(const std::vector<std::vector<int>>& groups,
     HeatMethodOptions o = opts_;
     o.time_factor *= 4.0;
     o.num_threads = 1;
-    fallback_->solver = std::make_unique<HeatMethodSolver>(m, o);
+    fallback_->solver.reset(new HeatMethodSolver(m, o, poisson_ldlt_));  // private constructor
     fallback_->solver->retries_left_ = retries_left_ - 1;
   });
   for (size_t j = 0; j < groups.size(); ++j)

@@ -156,6 +156,9 @@ class HeatMethodSolver {
  private:
   using SpMat = Eigen::SparseMatrix<double>;
   using LDLT = Eigen::SimplicialLDLT<SpMat>;
+  /// The fallback solver: `mesh` and `opts` as the public constructor, reusing `poisson` (the
+  /// Poisson factor depends on the mesh only, not on the time step).
+  HeatMethodSolver(const TriangleMesh& mesh, const HeatMethodOptions& opts, std::shared_ptr<const LDLT> poisson);
 
   void check_source(int s) const;
   /// Solve one column per entry of `groups` (each entry a set of sources) into
@@ -198,7 +201,7 @@ class HeatMethodSolver {
   LDLT heat_dirichlet_;
   std::vector<int> poisson_of_compact_;  // compact -> poisson index or -1 (pinned)
   std::vector<int> poisson_;             // poisson index -> compact
-  LDLT poisson_ldlt_;
+  std::shared_ptr<const LDLT> poisson_ldlt_;  // shared with the fallback solver (same mesh, same L)
 };
 
 }  // namespace symcorr
