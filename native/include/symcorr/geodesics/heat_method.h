@@ -150,7 +150,8 @@ class HeatMethodSolver {
   /// noise and the Poisson step puts the source above much of the surface (seen from the
   /// thin tail tip of CGAL's cow.off: 96 % of the vertices came out at distance 0). A column
   /// where more than 0.5 % of the vertices (at least 8) lie more than one mean edge length
-  /// below the source is solved again with 4× the time step, then 16×.
+  /// below the source is solved again with 4× the time step, then 16× (a second solver built on
+  /// first need; it factors its heat system and shares this solver's Poisson factor).
   int n_retried_columns() const;
 
  private:
