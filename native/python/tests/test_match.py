@@ -225,9 +225,11 @@ def test_a_hand_with_stubby_fingers_matches_a_hand_that_is_one_end(symcorr, data
     kind test forbids every junction-end match."""
     import os
 
+    meshes = {n: symcorr.read_mesh(os.path.join(data_dir, "shrec07", "%d.off" % n)) for n in (281, 283)}
+    skeletons = {n: symcorr.extract_skeleton(*meshes[n])[0] for n in meshes}  # once per mesh
+
     def load(n, **opt):
-        V, F = symcorr.read_mesh(os.path.join(data_dir, "shrec07", "%d.off" % n))
-        return symcorr.prepare((V, F), skeleton=symcorr.extract_skeleton(V, F)[0], options=opt)
+        return symcorr.prepare(meshes[n], skeleton=skeletons[n], options=opt)
 
     a, b = load(281), load(283)
     kind = lambda s, f: s.skeleton.kinds[s.feature_nodes[f]]

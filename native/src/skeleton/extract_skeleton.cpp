@@ -425,9 +425,7 @@ SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const Skele
     again.spur_length_ratio = 0;
     again.spur_radius_factor = 0;
     again.junction_merge_factor = opt.cleanup.junction_merge_factor;
-    const CleanupStats st = cleanup_skeleton(all, mesh, D, again);
-    res.cleanup.merged_junctions += st.merged_junctions;
-    if (st.merged_junctions > 0) update_node_radii(all, mesh);
+    res.cleanup.merged_junctions += cleanup_skeleton(all, mesh, D, again).merged_junctions;  // radii recomputed
   }
   t_refine.stop();
   meter.report(1.0);
