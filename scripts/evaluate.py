@@ -120,17 +120,19 @@ except ImportError as _ex:  # fall back to the in-tree build, and say so (it may
 
 import eval_lib as E  # noqa: E402
 
-DEFAULT_CATEGORIES = ["tosca-intra", "quadruped-cross", "human-cross", "shrec-*", "composite-*"]
+DEFAULT_CATEGORIES = ["all"]  # every category of pairs.tsv and the composites
 DENSE_CATEGORIES = ["faust", "tosca-noniso"]
 # (kind, base human). SHREC human 3 lies nearly horizontal with its hands at different heights, so a
 # sideways shift cannot make its hands meet: it gets the stick only.
 COMPOSITES = [("stick", "shrec07/1.off"), ("two", "shrec07/1.off"), ("stick", "shrec07/3.off"),
-              ("stick", "tosca/michael0.off"), ("two", "tosca/michael0.off")]
+              ("stick", "tosca/michael0.off"), ("two", "tosca/michael0.off"),
+              ("stick", "shrec07/9.off"), ("two", "shrec07/9.off"),
+              ("stick", "tosca/michael6.off"), ("two", "tosca/michael6.off")]
 QUICK = {("tosca/wolf0.off", "tosca/wolf1.off"), ("tosca/cat0.off", "tosca/cat1.off"),
          ("shrec07/1.off", "shrec07/2.off"), ("shrec07/381.off", "shrec07/382.off"),
          ("composite-stick:shrec07/1.off", "shrec07/2.off")}
-TARGETS = {  # issue 3 "Targets" (thesis mode, strict precision)
-    "tosca-intra": 0.95, "quadruped-cross": 0.85, "human-cross": 0.85, "shrec-": 0.85, "composite-": 0.85,
+TARGETS = {  # issue 15 "Targets" (validation half, thesis mode, strict precision; recall >= 0.8)
+    "tosca-intra": 0.95, "scape": 0.95, "faust": 0.95, "": 0.85,
 }
 
 
@@ -208,6 +210,7 @@ class Job:
         self.extra = extra
         self.composite = composite
         self.base = base or source  # the plain mesh whose geometry/ground truth the source uses
+        self.half = None  # "tuning", "validation" or "mixed" (set by build_jobs)
 
 
 def read_pairs(data):
@@ -228,52 +231,123 @@ def mesh_number(path):
     return (int(digits) if digits else -1, path)
 
 
-def build_jobs(data, categories, quick, shrec_all_pairs=True):
+# ----------------------------------------------------------------------------- tuning / validation split
+#
+# The pairs are split once, by mesh, into a tuning half and a validation half. Every mesh belongs to
+# one half; a pair belongs to a half when both its meshes do ("mixed" pairs are left out of both
+# and run only with --halves mixed). The rule, per mesh class (TOSCA: the name without its number;
+# SHREC'07: the category, numbers in blocks of 20; SCAPE; FAUST): sort the class's meshes by number,
+# the first half (rounded down) tunes, the rest validates. Where a class has only two meshes the
+# split would leave neither half a pair, so the class goes whole to one half: wolf and gorilla tune
+# (wolf0 is the source of three listed quadruped pairs whose other meshes tune, gorilla1 of a listed
+# human pair), david and centaur validate. tosca-noniso's three meshes cannot give each half a pair:
+# it validates. So the data of the first releases (TOSCA 0/1, SHREC'07 1-4, 81-84, ...) mostly tune,
+# the later poses and subjects (TOSCA 6/7, 10/14, SHREC'07 9-12, 89-92, ..., FAUST subjects 4/5)
+# validate: a rule tuned on one half meets other poses and subjects on the other.
+# Within each half the categories whose ground truth covers any two meshes (SHREC'07 categories,
+# TOSCA humans across classes, SCAPE, FAUST, tosca-noniso) are completed to every pair of the half.
+
+HALVES = ("tuning", "validation")
+WHOLE_CLASS_HALF = {"wolf": "tuning", "gorilla": "tuning", "david": "validation", "centaur": "validation",
+                    "tosca-noniso": "validation"}
+
+
+def mesh_class(path):
+    """The class a mesh is split by (see the comment above)."""
+    base = os.path.basename(path).split(".")[0]
+    if path.startswith("shrec07/"):
+        return "shrec%d" % ((int(base) - 1) // 20)
+    if path.startswith("scape/"):
+        return "scape"
+    if path.startswith("bcicp/faust/"):
+        return "faust"
+    if path.startswith("bcicp/tosca_noniso/"):
+        return "tosca-noniso"
+    return base.rstrip("0123456789")
+
+
+def mesh_halves(rows):
+    """{mesh path: "tuning" | "validation"} for every mesh of pairs.tsv."""
+    by_class = {}
+    for _, s, t, _ in rows:
+        for m in (s, t):
+            by_class.setdefault(mesh_class(m), set()).add(m)
+    half = {}
+    for cls, meshes in by_class.items():
+        ordered = sorted(meshes, key=mesh_number)
+        if cls in WHOLE_CLASS_HALF:
+            for m in ordered:
+                half[m] = WHOLE_CLASS_HALF[cls]
+            continue
+        k = len(ordered) // 2
+        for i, m in enumerate(ordered):
+            half[m] = "tuning" if i < k else "validation"
+    return half
+
+
+def pair_half(halves, source, target):
+    a, b = halves.get(source), halves.get(target)
+    return a if a == b and a is not None else "mixed"
+
+
+def build_jobs(data, categories, quick, shrec_all_pairs=True, halves_wanted=HALVES):
     rows = read_pairs(data)
+    halves = mesh_halves(rows)
     jobs = [Job(*r) for r in rows]
-    # --- complete the cross-class humans of the issue to all combinations
-    humans = []
-    lm_of, sym_of = {}, {}
+    have = {(s, t) for _, s, t, _ in rows} | {(t, s) for _, s, t, _ in rows}
+
+    def complete(cat, meshes, spec_of, skip=lambda a, b: False):
+        """Add every pair of `meshes` in one half (source = the lower number) that is not listed."""
+        for a, b in itertools.combinations(sorted(meshes, key=mesh_number), 2):
+            if (a, b) in have or skip(a, b) or pair_half(halves, a, b) == "mixed":
+                continue
+            spec = spec_of(a, b)
+            if spec:
+                jobs.append(Job(cat, a, b, spec, extra=True))
+                have.add((a, b))
+                have.add((b, a))
+
+    lm_of, sym_of, members, form_of = {}, {}, {}, {}
     for cat, s, t, spec in rows:
         toks = spec.split()
-        if toks[0] in ("index", "landmarks"):
+        members.setdefault(cat, [])
+        for m in (s, t):
+            if m not in members[cat]:
+                members[cat].append(m)
+        form_of.setdefault(cat, toks[0])
+        if toks[0] in ("index", "landmarks", "octopus", "dense"):
             lm_of.setdefault(s, toks[1])
             lm_of.setdefault(t, toks[2])
             if len(toks) > 3:
                 sym_of.setdefault(s, toks[3])
-        if cat == "human-cross":
-            for m in (s, t):
-                if m not in humans:
-                    humans.append(m)
-    have = {(s, t) for _, s, t, _ in rows} | {(t, s) for _, s, t, _ in rows}
-    for a, b in itertools.combinations(humans, 2):
-        if (a, b) in have or a not in lm_of or b not in lm_of:
-            continue
+                sym_of.setdefault(cat, toks[3])
+    # TOSCA humans across classes (the 36-landmark scheme): same-class pairs are tosca-intra's.
+    def human_spec(a, b):
         sym = sym_of.get(a) or lm_of[a].replace(".pid", ".sym.info")
         if not os.path.exists(os.path.join(data, sym)):
-            continue
-        jobs.append(Job("human-cross", a, b, "landmarks %s %s %s" % (lm_of[a], lm_of[b], sym), extra=True))
-    # --- complete each SHREC'07 category to all pairs of its meshes (source = lower number)
+            return None
+        return "landmarks %s %s %s" % (lm_of[a], lm_of[b], sym)
+    complete("human-cross", members.get("human-cross", []), human_spec,
+             skip=lambda a, b: mesh_class(a) == mesh_class(b))
     if shrec_all_pairs:
-        by_cat = {}
-        for cat, s, t, spec in rows:
-            toks = spec.split()
-            if cat.startswith("shrec-") and toks[0] in ("landmarks", "octopus"):
-                d = by_cat.setdefault(cat, {"form": toks[0], "lm": {}, "sym": toks[3] if len(toks) > 3 else None})
-                d["lm"].setdefault(s, toks[1])
-                d["lm"].setdefault(t, toks[2])
-        for cat, d in by_cat.items():
-            for a, b in itertools.combinations(sorted(d["lm"], key=mesh_number), 2):
-                if (a, b) in have:
-                    continue
-                spec = "%s %s %s" % (d["form"], d["lm"][a], d["lm"][b]) + (" " + d["sym"] if d["sym"] else "")
-                jobs.append(Job(cat, a, b, spec, extra=True))
+        for cat in members:
+            if cat.startswith("shrec-") and form_of[cat] in ("landmarks", "octopus"):
+                complete(cat, members[cat], lambda a, b, c=cat: "%s %s %s" % (form_of[c], lm_of[a], lm_of[b]) +
+                         (" " + sym_of[c] if c in sym_of else ""))
+    for cat in ("scape", "faust", "tosca-noniso"):
+        if cat in members:
+            if form_of[cat] == "index":
+                complete(cat, members[cat], lambda a, b, c=cat: "index %s %s %s" % (lm_of[a], lm_of[b], sym_of[c]))
+            else:
+                complete(cat, members[cat], lambda a, b: "dense %s %s" % (lm_of[a], lm_of[b]))
     # --- composites: from the pairs.tsv row of each base human
     for kind, base in COMPOSITES:
         row = next((r for r in rows if r[1] == base and r[0] in ("tosca-intra", "shrec-human")), None)
         if row is not None:
             jobs.append(Job("composite-" + kind, "composite-%s:%s" % (kind, base), row[2], row[3],
                             composite=kind, base=base))
+    for j in jobs:
+        j.half = pair_half(halves, j.base, j.target)
     pats = []
     for c in categories:
         if c == "all":
@@ -282,7 +356,7 @@ def build_jobs(data, categories, quick, shrec_all_pairs=True):
             pats += DENSE_CATEGORIES
         else:
             pats.append(c)
-    jobs = [j for j in jobs if any(fnmatch.fnmatch(j.category, p) for p in pats)]
+    jobs = [j for j in jobs if any(fnmatch.fnmatch(j.category, p) for p in pats) and j.half in halves_wanted]
     if quick:
         jobs = [j for j in jobs if (j.source, j.target) in QUICK]
     return jobs
@@ -392,7 +466,8 @@ class Runner:
     # -- one pair in one mode
     def run(self, job, mode):
         t0 = time.perf_counter()
-        row = {"category": job.category, "source": job.source, "target": job.target, "mode": mode, "copy": self.copy,
+        row = {"category": job.category, "half": job.half, "source": job.source, "target": job.target, "mode": mode,
+               "copy": self.copy,
                "extra": job.extra, "composite": job.composite, "gt": job.gt_spec}
         try:
             S = self.mesh(job.base)
@@ -467,9 +542,9 @@ class Runner:
 # ----------------------------------------------------------------------------- report
 
 def per_pair_table(rows):
-    out = ["| category | source | target | mode | #matches | evaluable | unevaluable | P strict | P flip "
+    out = ["| half | category | source | target | mode | #matches | evaluable | unevaluable | P strict | P flip "
            "| R strict | R flip | prep src s | prep tgt s | match ms | pair s | note |",
-           "|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+           "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for r in rows:
         if r.get("composite"):
             continue
@@ -484,8 +559,8 @@ def per_pair_table(rows):
             note.append("budget hit")
         if r.get("warnings"):
             note.append("; ".join(r["warnings"]))
-        out.append("| %s | %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
-            r["category"], mesh_label(r["source"]), " +" if r.get("extra") else "", mesh_label(r["target"]),
+        out.append("| %s | %s | %s%s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            (r.get("half") or "-")[0].upper(), r["category"], mesh_label(r["source"]), " +" if r.get("extra") else "", mesh_label(r["target"]),
             r["mode"], fmt(r.get("matches")), fmt(r.get("evaluable")), fmt(r.get("unevaluable")),
             fmt(r.get("precision_strict")), fmt(r.get("precision_flip")), fmt(r.get("recall_strict")),
             fmt(r.get("recall_flip")), fmt(r.get("prepare_source_s")), fmt(r.get("prepare_target_s")),
@@ -592,10 +667,39 @@ def robustness_table(robust, modes, copies):
 
 
 def target_of(cat):
-    for k, v in TARGETS.items():
-        if cat == k or (k.endswith("-") and cat.startswith(k)):
-            return v
-    return None
+    return TARGETS.get(cat, TARGETS[""])
+
+
+def halves_table(rows, modes):
+    """Per half and mode: mean over categories (strict, flip, recall), the share of left/right flips
+    among the evaluated matches, and the tuning - validation gap."""
+    out = ["| half | mode | pairs | categories | mean P strict | mean P flip | mean recall | flips / evaluated "
+           "| worst category (strict) |", "|---|---|---:|---:|---:|---:|---:|---:|---|"]
+    means = {}
+    for h in HALVES + ("mixed",):
+        hr = [r for r in rows if r.get("half") == h]
+        if not hr:
+            continue
+        for m in modes:
+            summ = summarize([r for r in hr if r["mode"] == m], [m])
+            ps = [(e[m]["precision_strict"], e["category"]) for e in summ if e[m]["precision_strict"] is not None]
+            pf = [e[m]["precision_flip"] for e in summ if e[m]["precision_flip"] is not None]
+            rc = [e[m]["recall_strict"] for e in summ if e[m]["recall_strict"] is not None]
+            ok = [r for r in hr if r["mode"] == m and not r.get("error")]
+            ev = sum(r.get("evaluable", 0) for r in ok)
+            flips = sum(r.get("correct_flip", 0) - r.get("correct_strict", 0) for r in ok)
+            mu = mean([p for p, _ in ps])
+            means[(h, m)] = mu
+            worst = min(ps) if ps else (None, "-")
+            out.append("| %s | %s | %d | %d | %s | %s | %s | %s | %s %s |" % (
+                h, m, len({(r["source"], r["target"]) for r in ok}), len(ps), fmt(mu, 3), fmt(mean(pf), 3),
+                fmt(mean(rc), 3), "%d / %d = %.1f %%" % (flips, ev, 100.0 * flips / ev) if ev else "-",
+                worst[1], fmt(worst[0])))
+    for m in modes:
+        a, b = means.get(("tuning", m)), means.get(("validation", m))
+        if a is not None and b is not None:
+            out += ["", "Tuning − validation gap (%s, mean P strict over categories): %+.3f" % (m, a - b)]
+    return out
 
 
 def summary_table(summary, modes):
@@ -748,8 +852,13 @@ def render(rows, runner, modes, args, runtime, selfcheck=None):
         md += ["Composite meshes: " + "; ".join("%s: %d V / %d F" % (mesh_label(k), v[2]["vertices"], v[2]["faces"])
                                               for k, v in runner.composites.items()), ""]
         md += ct
-    md += ["", "## Summary per category × mode (mean over pairs; Δ = thesis − electors)", ""]
-    md += summary_table(summary, modes)
+    md += ["", "## Halves (tuning / validation split, see the comment above mesh_halves)", ""]
+    md += halves_table(rows, modes)
+    for h in HALVES + ("mixed",):
+        hr = [r for r in rows if r.get("half") == h]
+        if hr:
+            md += ["", "## Summary per category × mode, %s half (mean over pairs; Δ = thesis − electors)" % h, ""]
+            md += summary_table(summarize(hr, modes), modes)
     md += ["", "## Per-shape preparation and matching time", ""] + prepare_table(runner, modes)
     for m in modes:
         ms = [r["match_ms"] for r in rows if r["mode"] == m and r.get("match_ms") is not None]
@@ -884,6 +993,8 @@ def main(argv=None):
     ap.add_argument("--quick", action="store_true", help="wolf0-1, cat0-1, shrec 1-2, 381-382, one composite")
     ap.add_argument("--listed-pairs", action="store_true",
                     help="SHREC'07 categories: only the pairs of pairs.tsv (default: every pair of the category's meshes)")
+    ap.add_argument("--halves", default="tuning,validation",
+                    help="which halves of the tuning/validation split to run (tuning, validation, mixed)")
     ap.add_argument("--self-check", action="store_true", help="only the ground-truth self-check (identity etc.)")
     ap.add_argument("--no-orientation", action="store_true", help="match with the orientation test off")
     ap.add_argument("--rho", type=float, default=E.RHO, help="landmark radius, × sqrt(area) (default 0.1)")
@@ -913,6 +1024,9 @@ def main(argv=None):
     except ValueError:
         ap.error("--tolerances / --prepare-options want NAME=NUMBER,...")
     modes = [m for m in args.modes.split(",") if m]
+    args.halves = [h for h in args.halves.split(",") if h]
+    if any(h not in HALVES + ("mixed",) for h in args.halves):
+        ap.error("--halves takes tuning, validation, mixed")
     if not os.path.exists(os.path.join(args.data, "pairs.tsv")):
         ap.error("no pairs.tsv in %s" % args.data)
     if args.skeleton_cache:
@@ -943,7 +1057,7 @@ def main(argv=None):
                 json.dump({"format": "symcorr.evaluate/1", "self_check": sc}, open(args.out_json, "w"), indent=1)
             return 0 if sc["ok"] else 1
         jobs = build_jobs(args.data, [c for c in args.categories.split(",") if c], args.quick,
-                          shrec_all_pairs=not args.listed_pairs)
+                          shrec_all_pairs=not args.listed_pairs, halves_wanted=args.halves)
         log("evaluate: %d pairs × %d modes, data %s, symcorr module %s" % (
             len(jobs), len(modes), args.data, os.path.dirname(symcorr.__file__)))
         all_rows = []
