@@ -4,9 +4,8 @@
 usage: PYTHONPATH=build/python python3 docs/engine_figures.py DEMO_DIR OUT_DIR
 DEMO_DIR holds quadruped.obj and humanoid.obj from `symcorr demo --out DEMO_DIR`.
 Writes OUT_DIR/symmetry_humanoid.png, symmetry_quadruped.png, match_humanoid.png,
-canonical_form.png (the oriented canonical form of the orientation test), distance_profile.png
-(the geodesic distance profiles of the vote factor) and tip_junction.png (hands with stubby fingers
-against plain hands), from generated shapes only.
+canonical_form.png (the oriented canonical form of the orientation test) and distance_profile.png
+(the geodesic distance profiles of the vote factor), from generated shapes only.
 """
 import os
 import sys
@@ -196,30 +195,6 @@ def distance_profile_figure(path, out):
     plt.close(fig)
 
 
-def tip_junction_figure(out):
-    """The generated humanoid with stubby hands (palm and two short fingers) against the plain one."""
-    V, F = symcorr.make_shape("humanoid_stubby_hands", palm=0.065, finger=0.17)
-    V2, F2 = symcorr.make_shape("humanoid")
-    A = symcorr.prepare((V, F), name="stubby hands")
-    B = symcorr.prepare((V2, F2), name="plain")
-    r = symcorr.match(A, B)
-    off = np.array([2.0, 0, 0])
-    fig, ax = plt.subplots(figsize=(8, 4.6), dpi=110)
-    PA = draw_match(ax, V, A, V2, B, r, off)
-    feats = np.asarray(A.feature_nodes)
-    tips = [f for f, t in enumerate(A.tip_junctions) if t]
-    ax.scatter(PA[feats[tips], 0], PA[feats[tips], 2], s=90, facecolors="none", edgecolors="red", lw=2,
-               zorder=5, label="tip junction (may match an end)")
-    ax.legend(loc="upper right", fontsize=8)
-    ax.set_aspect("equal")
-    ax.axis("off")
-    ax.set_title(f"{len(tips)} tip junctions (red circles); {len(r['matches'])} matches: one hand's junction is "
-                 "matched to the plain hand's end, the other hand by one of its fingers", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(out)
-    plt.close(fig)
-
-
 def main():
     demo, out = sys.argv[1], sys.argv[2]
     os.makedirs(out, exist_ok=True)
@@ -228,7 +203,6 @@ def main():
     match_figure(os.path.join(demo, "humanoid.obj"), os.path.join(out, "match_humanoid.png"))
     canonical_form_figure(os.path.join(out, "canonical_form.png"))
     distance_profile_figure(os.path.join(demo, "quadruped.obj"), os.path.join(out, "distance_profile.png"))
-    tip_junction_figure(os.path.join(out, "tip_junction.png"))
 
 
 if __name__ == "__main__":

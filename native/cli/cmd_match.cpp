@@ -103,8 +103,7 @@ int cmd_match(int argc, char** argv) {
                   << S->symmetry.axes.size() << " symmetry axes, " << S->symmetry.pairs.size() << " symmetry pairs, "
                   << S->symmetry.groups.size() << " groups, " << S->structure.core_nodes.size() << " core nodes, "
                   << S->structure.weak_connecters.size() << " weak connecters, " << S->structure.n_parts
-                  << " sub-skeletons, " << std::count(S->tip_junction.begin(), S->tip_junction.end(), true)
-                  << " tip junctions\n";
+                  << " sub-skeletons\n";
         for (const auto& m : S->messages) std::cout << "  note: " << m << "\n";
       }
       std::cout << "search: " << r.search.visited << " tree nodes visited, " << r.search.leaves << " leaves, "

@@ -26,7 +26,6 @@ const char* kHelp =
     "      --merge-ratio R        contract edges shorter than R x bbox diagonal (default 0.004)\n"
     "      --junction-merge F     contract junction-junction paths shorter than F x junction radius (default 1)\n"
     "      --spur-extent F        remove end branches reaching less than F x junction radius (default 1.2)\n"
-    "      --tip-stub F           at a limb's tip junction remove end branches shorter than F x its radius (e.g. 1.5; default 0 = off)\n"
     "      --no-medial            disable medial centring (faster, less centred)\n"
     "      --quality Q            CGAL quality_speed_tradeoff (default 0.1)\n"
     "      --max-iterations N     CGAL contraction iteration cap (default 500)\n"
@@ -46,7 +45,7 @@ int cmd_skeleton(int argc, char** argv) {
   return run_guarded("skeleton", [&]() -> int {
     Args args(argc, argv, 2,
               {"-o", "--output", "--obj", "--proxy", "--target-vertices", "--spur-ratio", "--merge-ratio",
-               "--quality", "--max-iterations", "--junction-merge", "--spur-extent", "--tip-stub"},
+               "--quality", "--max-iterations", "--junction-merge", "--spur-extent"},
               {"-v", "--verbose", "-h", "--help", "--no-medial"});
     if (args.has("-h") || args.has("--help")) {
       std::cout << kHelp;
@@ -68,8 +67,6 @@ int cmd_skeleton(int argc, char** argv) {
     opt.mcf.quality_speed_tradeoff = args.get_double("--quality", opt.mcf.quality_speed_tradeoff);
     opt.cleanup.junction_merge_factor = args.get_double("--junction-merge", opt.cleanup.junction_merge_factor);
     opt.cleanup.spur_radius_factor = args.get_double("--spur-extent", opt.cleanup.spur_radius_factor);
-    opt.cleanup.tip_stub_radius_factor = args.get_double("--tip-stub", opt.cleanup.tip_stub_radius_factor);
-    if (opt.cleanup.tip_stub_radius_factor < 0) throw UsageError("--tip-stub must be >= 0");
     opt.mcf.max_iterations = args.get_int("--max-iterations", opt.mcf.max_iterations);
     if (args.has("--no-medial")) opt.mcf.is_medially_centered = false;
     if (opt.proxy_target_vertices < 0) throw UsageError("--target-vertices must be >= 0");

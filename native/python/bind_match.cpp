@@ -50,7 +50,6 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "orientation_roots_when_undecided") o.search.orientation_roots_when_undecided = x != 0;
     else if (key == "path_length") o.search.path_length_tolerance = x;
     else if (key == "path_radius") o.search.path_radius_tolerance = x;
-    else if (key == "path_radius_min_length") o.search.path_radius_min_length = x;
     else if (key == "part_consistency") o.search.part_consistency = x != 0;
     else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
     else if (key == "orientation_confidence") o.search.orientation_confidence = x;
@@ -64,7 +63,6 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "part_share") o.search.part_share_tolerance = x;
     else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
     else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));
-    else if (key == "tip_junctions_match_ends") o.search.tip_junctions_match_ends = x != 0;
     else if (key == "min_length_ratio") o.voting.min_length_ratio = x;
     else if (key == "profile_scale") o.voting.profile_scale = x;
     else if (key == "icd_power") o.voting.icd_power = x;
@@ -94,19 +92,13 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "orientation_min_chirality") o.orientation_min_chirality = x;
     else if (key == "orientation_component_share") o.orientation_component_share = x;
     else if (key == "axes_avoid_paired_links") o.symmetry.axes_avoid_paired_links = x != 0;
-    else if (key == "axis_pairs_yield") o.symmetry.axis_pairs_yield = x != 0;
     else if (key == "group_score_margin") o.symmetry.group_score_margin = x;
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
-    else if (key == "join_adjacent_cores") o.diagnosis.join_adjacent_cores = x != 0;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
     else if (key == "trunk_min_pairs") o.trunk_min_pairs = static_cast<int>(x);
-    else if (key == "tip_stub_factor") o.tip_junctions.stub_factor = x;
-    else if (key == "tip_limb_factor") o.tip_junctions.limb_factor = x;
-    else if (key == "orientation_paired_junctions") o.orientation_paired_junctions = x != 0;
     else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
-    else if (key == "ic_junction_rings") o.ic_junction_rings = x != 0;
     else if (key == "profile_bins") o.profile.bins = static_cast<int>(x);
     else if (key == "profile_range") o.profile.range = x;
     else throw InvalidInputError("unknown prepare option '" + key + "'");
@@ -167,8 +159,6 @@ void bind_match(py::module_& m) {
       .def_property_readonly("core_paths", [](const PreparedShape& s) { return s.structure.core_paths; },
                              "symmetry axes / core paths as skeleton node sequences")
       .def_property_readonly("core_nodes", [](const PreparedShape& s) { return s.structure.core_nodes; })
-      .def_property_readonly("tip_junctions", [](const PreparedShape& s) { return s.tip_junction; },
-                             "#F bool: junction features that end a limb and may match an end feature")
       .def_property_readonly("node_symmetry_score", [](const PreparedShape& s) { return s.symmetry.node_score; },
                              "#N junction-span votes per skeleton node")
       .def_property_readonly("symmetry_groups", [](const PreparedShape& s) { return s.symmetry.groups; })

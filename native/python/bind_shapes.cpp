@@ -14,7 +14,7 @@ py::tuple arrays(const TriangleMesh& m) {
 void bind_shapes(py::module_& m) {
   m.def(
       "make_shape",
-      [](const std::string& name, double voxel_size, int limbs, double palm, double finger) {
+      [](const std::string& name, double voxel_size, int limbs) {
         if (!(voxel_size >= 0.005 && voxel_size <= 0.2))
           throw InvalidInputError("voxel_size must lie in [0.005, 0.2]");
         ShapeOptions o;
@@ -25,7 +25,6 @@ void bind_shapes(py::module_& m) {
           if (name == "quadruped") mesh = make_quadruped(o);
           else if (name == "humanoid") mesh = make_humanoid(o);
           else if (name == "humanoid_feet") mesh = make_humanoid_with_feet(o);
-          else if (name == "humanoid_stubby_hands") mesh = make_humanoid_with_stubby_hands(palm, finger, o);
           else if (name == "octopus") mesh = make_octopus(limbs > 0 ? limbs : 8, o);
           else if (name == "limbed") mesh = make_limbed_body(limbs > 0 ? limbs : 4, 0.7, o);
           else if (name == "torus") mesh = make_torus(0.5, 0.16, o);
@@ -33,15 +32,13 @@ void bind_shapes(py::module_& m) {
           else if (name == "stick") mesh = make_stick(1.6, 0.08, o);
           else
             throw InvalidInputError("unknown shape '" + name +
-                                    "' (quadruped, humanoid, humanoid_feet, humanoid_stubby_hands, octopus, limbed, torus, double_torus, stick)");
+                                    "' (quadruped, humanoid, humanoid_feet, octopus, limbed, torus, double_torus, stick)");
         }
         return arrays(mesh);
       },
-      py::arg("name"), py::arg("voxel_size") = 0.02, py::arg("limbs") = 0, py::arg("palm") = 0.065,
-      py::arg("finger") = 0.17,
-      "Generated closed test shape as (vertices, faces): quadruped, humanoid, humanoid_feet, humanoid_stubby_hands, octopus, limbed, torus, "
-      "double_torus, stick. `limbs` sets the leg count of octopus / limbed; `palm` and `finger` the hands of "
-      "humanoid_stubby_hands.");
+      py::arg("name"), py::arg("voxel_size") = 0.02, py::arg("limbs") = 0,
+      "Generated closed test shape as (vertices, faces): quadruped, humanoid, humanoid_feet, octopus, limbed, torus, "
+      "double_torus, stick. `limbs` sets the leg count of octopus / limbed.");
 }
 
 }  // namespace symcorr::python

@@ -94,8 +94,7 @@ void bind_skeleton(py::module_& m) {
       "extract_skeleton",
       [](const py::object& V, const py::object& F, const std::string& proxy, int target_vertices,
          double spur_ratio, double merge_ratio, double min_component_area_ratio, bool medially_centered,
-         double quality, int max_iterations, const py::object& progress, bool canonical_frame,
-         double tip_stub_factor) {
+         double quality, int max_iterations, const py::object& progress, bool canonical_frame) {
         const TriangleMesh mesh = mesh_from_arrays(V, F);
         SkeletonOptions opt;
         if (proxy == "auto") opt.proxy_mode = ProxyMode::Auto;
@@ -104,7 +103,6 @@ void bind_skeleton(py::module_& m) {
         opt.proxy_target_vertices = target_vertices;
         opt.cleanup.spur_length_ratio = spur_ratio;
         opt.cleanup.merge_length_ratio = merge_ratio;
-        opt.cleanup.tip_stub_radius_factor = tip_stub_factor;
         opt.min_component_area_ratio = min_component_area_ratio;
         opt.mcf.is_medially_centered = medially_centered;
         opt.mcf.quality_speed_tradeoff = quality;
@@ -148,8 +146,7 @@ void bind_skeleton(py::module_& m) {
       py::arg("vertices"), py::arg("faces"), py::arg("proxy") = "auto", py::arg("target_vertices") = 3000,
       py::arg("spur_ratio") = 0.01, py::arg("merge_ratio") = 0.004, py::arg("min_component_area_ratio") = 0.01,
       py::arg("medially_centered") = true, py::arg("quality") = 0.1, py::arg("max_iterations") = 500,
-      py::arg("progress") = py::none(), py::arg("canonical_frame") = false,
-      py::arg("tip_stub_factor") = SkeletonCleanupOptions{}.tip_stub_radius_factor,
+      py::arg("progress") = py::none(), py::arg("canonical_frame") = true,
       "Extract the curve skeleton; returns (Skeleton, info dict with timings_ms, messages, components).");
 }
 

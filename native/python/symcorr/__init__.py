@@ -51,8 +51,8 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     same ``mode`` you match with: electors mode skips symmetry and diagnosis.
     ``progress(stage, fraction)`` is called as the stages advance (skeleton stages, then "prepare").
     ``options`` overrides numeric preparation options by name: orientation_centre_width,
-    min_scoping_core_share, unity_length_tolerance, trunk_by_paired, orientation_paired_junctions,
-    ic_sigma_ratio, ic_junction_rings (see PrepareOptions in pipeline/prepare_shape.h).
+    min_scoping_core_share, unity_length_tolerance, trunk_by_paired, ic_sigma_ratio, ...
+    (see PrepareOptions in pipeline/prepare_shape.h; an unknown name is refused).
     """
     if isinstance(mesh, str):
         name = name or mesh

@@ -151,3 +151,44 @@ def test_heat_method_recovers_where_the_heat_vanishes(symcorr, tmp_path):
     B = symcorr.HeatMethodSolver(*symcorr.make_shape("quadruped", 0.03))
     B.distances(list(range(0, 3000, 300)))
     assert B.n_retried_columns == 0
+
+
+def _cgal_mesh(symcorr, tmp_path, name):
+    import tarfile
+
+    with tarfile.open(CGAL_DATA) as tar:
+        (tmp_path / name).write_bytes(tar.extractfile(tar.getmember("data/meshes/" + name)).read())
+    return symcorr.read_mesh(str(tmp_path / name))
+
+
+def _rotation(a, b, c):
+    ca, sa, cb, sb, cc, sc = np.cos(a), np.sin(a), np.cos(b), np.sin(b), np.cos(c), np.sin(c)
+    Rz = np.array([[ca, -sa, 0], [sa, ca, 0], [0, 0, 1]])
+    Ry = np.array([[cb, 0, sb], [0, 1, 0], [-sb, 0, cb]])
+    Rx = np.array([[1, 0, 0], [0, cc, -sc], [0, sc, cc]])
+    return Rz @ Ry @ Rx
+
+
+@pytest.mark.skipif(not __import__("os").path.exists(CGAL_DATA), reason="libcgal-demo is not installed")
+def test_rigid_motions_and_scale_do_not_change_the_match(symcorr, tmp_path):
+    # CGAL's cow, rotated, moved and scaled, against the camel: the same skeleton and the same
+    # matches (as surface vertices). Before the skeleton ran in the surface's own frame a rotated
+    # cow got 200 skeleton nodes instead of 226 and another set of matches.
+    V, F = _cgal_mesh(symcorr, tmp_path, "cow.off")
+    VC, FC = _cgal_mesh(symcorr, tmp_path, "camel.off")
+    camel = symcorr.prepare((VC, FC), name="camel")
+
+    def run(Vx):
+        P = symcorr.prepare((Vx, F), name="cow")
+        r = symcorr.match(P, camel)
+        sv = {f["id"]: f["surface_vertex"] for f in r["source"]["feature_nodes"]}
+        tv = {f["id"]: f["surface_vertex"] for f in r["target"]["feature_nodes"]}
+        return P.skeleton.n_nodes, sorted((sv[m["source"]], tv[m["target"]]) for m in r["matches"])
+
+    ref_nodes, ref = run(V)
+    assert len(ref) >= 5
+    for k, (angles, scale) in enumerate((((0.4, -1.2, 2.1), 1.0), ((2.9, 0.3, -0.8), 40.0), ((-1.7, 1.1, 0.2), 1e-3))):
+        Vx = scale * (V @ _rotation(*angles).T) + scale * np.array([0.7, -3.0, 1.5])
+        nodes, pairs = run(Vx)
+        assert nodes == ref_nodes, "copy %d" % k
+        assert pairs == ref, "copy %d" % k

@@ -152,12 +152,12 @@ def test_symmetry_link_pairs_explain_the_symmetry_pairs(symcorr, demo):
 
 def test_icd_variants_keep_the_identity(symcorr, demo):
     V, F = symcorr.read_mesh(str(demo / "humanoid.obj"))
-    for prep, tol in (({"ic_junction_rings": 0}, {}), ({}, {"icd_power": 1, "profile_scale": 0})):
+    for prep, tol in (({}, {}), ({}, {"icd_power": 1, "profile_scale": 0})):
         A = symcorr.prepare((V, F), options=prep)
         pairs = symcorr.match(A, A, tolerances=tol)["match_pairs"]
         assert len(pairs) == A.n_features and (pairs[:, 0] == pairs[:, 1]).all()
     with pytest.raises(Exception):
-        symcorr.prepare((V, F), options={"ic_junction_ring": 1})  # misspelt: refused, not ignored
+        symcorr.prepare((V, F), options={"ic_junction_rings": 1})  # removed in session 11: refused
     with pytest.raises(ValueError):
         symcorr.match(A, A, tolerances={"icd_ends_only": 1})  # removed in session 7: refused
 
@@ -217,32 +217,3 @@ def test_reported_handedness_does_not_depend_on_the_canonical_sample_count(symco
     plain_same, plain_opposite = signs(*plain)
     assert plain_opposite > 0, (plain_same, plain_opposite)
 
-
-def test_a_hand_with_stubby_fingers_matches_a_hand_that_is_one_end(symcorr, data_dir):
-    """SHREC'07 armadillo 281's right hand is a junction with two finger stubs shorter than its
-    radius; on armadillo 283 the same hand is a single end node. A tip junction
-    (PrepareOptions::tip_junctions) may match an end, so the hand is matched; with the rule off the
-    kind test forbids every junction-end match."""
-    import os
-
-    meshes = {n: symcorr.read_mesh(os.path.join(data_dir, "shrec07", "%d.off" % n)) for n in (281, 283)}
-    skeletons = {n: symcorr.extract_skeleton(*meshes[n])[0] for n in meshes}  # once per mesh
-
-    def load(n, **opt):
-        return symcorr.prepare(meshes[n], skeleton=skeletons[n], options=opt)
-
-    a, b = load(281), load(283)
-    kind = lambda s, f: s.skeleton.kinds[s.feature_nodes[f]]
-    tips = [f for f, t in enumerate(a.tip_junctions) if t]
-    assert tips and all(kind(a, f) == "junction" for f in tips)
-    tip_to_end = [m for m in symcorr.match(a, b)["matches"]
-                  if m["source"] in tips and kind(b, m["target"]) == "end"]
-    assert tip_to_end
-    junction_to_end = lambda r: [m for m in r["matches"]
-                                 if kind(a, m["source"]) == "junction" and kind(b, m["target"]) == "end"]
-    assert not junction_to_end(symcorr.match(a, b, tolerances={"tip_junctions_match_ends": 0}))
-    assert not junction_to_end(symcorr.match(a, b, mode="electors"))  # the baseline keeps Au et al.'s kinds
-    a0, b0 = load(281, tip_stub_factor=0), load(283, tip_stub_factor=0)
-    assert not any(a0.tip_junctions)
-    assert not [m for m in symcorr.match(a0, b0)["matches"]
-                if kind(a0, m["source"]) == "junction" and kind(b0, m["target"]) == "end"]

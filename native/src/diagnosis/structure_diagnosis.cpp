@@ -123,24 +123,9 @@ StructureInfo diagnose_structure(const Skeleton& s, const SymmetryInfo& sym, std
   }
   scope(s, st, adj, dominates);
   if (o.components_scoping && n_dominating > 1) {
-    // Core paths joined by a single link (junction to junction, nothing between) lie on one
-    // body: the axis broke where one link fell below the axis threshold. They scope together.
-    DisjointSets body(static_cast<int>(st.core_paths.size()));
-    if (o.join_adjacent_cores) {
-      std::vector<int> path_of(n, -1);
-      for (size_t c = 0; c < st.core_paths.size(); ++c)
-        for (int v : st.core_paths[c])
-          if (path_of[v] < 0) path_of[v] = static_cast<int>(c);
-      for (const auto& L : sym.links) {
-        if (!L.central() || L.from == L.to) continue;
-        const int ca = path_of[L.from], cb = path_of[L.to];
-        if (ca >= 0 && cb >= 0 && ca != cb) body.unite(ca, cb);
-      }
-    }
     for (int e = 0; e < s.n_edges(); ++e) {
       const int a = s.edges[e][0], b = s.edges[e][1];
-      if (st.weak_edge[e] || st.core_of[a] < 0 || st.core_of[b] < 0 || body.same(st.core_of[a], st.core_of[b]))
-        continue;
+      if (st.weak_edge[e] || st.core_of[a] < 0 || st.core_of[b] < 0 || st.core_of[a] == st.core_of[b]) continue;
       mark_weak(s, st, e);
       critical.insert(a);
       critical.insert(b);

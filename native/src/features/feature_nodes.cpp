@@ -70,45 +70,4 @@ std::vector<FeatureNode> find_feature_nodes(const Skeleton& skel, const Triangle
   return out;
 }
 
-std::vector<bool> tip_junction_nodes(const Skeleton& skel, const std::vector<SkeletonLink>& links,
-                                     const std::vector<bool>& is_end, const TipJunctionRule& rule) {
-  const int n = skel.n_nodes();
-  std::vector<bool> tip(n, false);
-  if (rule.stub_factor <= 0) return tip;
-  std::vector<int> inner(n, 0), stubs(n, 0);
-  std::vector<double> limb(n, 0.0);
-  std::vector<bool> short_stubs(n, true);
-  auto visit = [&](int v, int other, double length) {
-    if (v < 0 || v >= n || skel.kind[v] != NodeKind::Junction) return;
-    if (other != v && other >= 0 && other < n && is_end[other]) {
-      ++stubs[v];
-      const double r = v < skel.radius.size() ? skel.radius[v] : 0.0;
-      short_stubs[v] = short_stubs[v] && length < rule.stub_factor * r;
-    } else {
-      ++inner[v];
-      limb[v] = length;
-    }
-  };
-  for (const SkeletonLink& L : links) {
-    visit(L.from, L.to, L.length);
-    if (L.to != L.from) visit(L.to, L.from, L.length);
-  }
-  for (int v = 0; v < n; ++v) {
-    const double r = v < skel.radius.size() ? skel.radius[v] : 0.0;
-    tip[v] = r > 0 && inner[v] == 1 && stubs[v] >= 2 && short_stubs[v] && limb[v] >= rule.limb_factor * r;
-  }
-  return tip;
-}
-
-std::vector<bool> find_tip_junctions(const Skeleton& skel, const std::vector<FeatureNode>& features,
-                                     const std::vector<SkeletonLink>& links, const TipJunctionRule& rule) {
-  std::vector<bool> is_end(skel.n_nodes(), false);
-  for (const FeatureNode& f : features) is_end[f.node] = f.kind == NodeKind::End;
-  const std::vector<bool> node_tip = tip_junction_nodes(skel, links, is_end, rule);
-  std::vector<bool> tip(features.size(), false);
-  for (size_t f = 0; f < features.size(); ++f)
-    tip[f] = features[f].kind == NodeKind::Junction && node_tip[features[f].node];
-  return tip;
-}
-
 }  // namespace symcorr

@@ -17,8 +17,6 @@ MatchOptions MatchOptions::for_mode(MatchMode mode) {
     o.search.enabled[static_cast<int>(PruneTest::Orientation)] = false;
     // The baseline stays Au et al.'s method: none of symcorr's later additions to the tests.
     o.search.part_consistency = false;
-    o.search.tip_junctions_match_ends = false;
-    o.search.path_radius_min_length = 0.0;
     o.search.spatial_max_stress = 0.0;
     o.search.spatial_flat_volume = 0.0;
     o.search.spatial_references = 3;  // Electors' three previous nodes

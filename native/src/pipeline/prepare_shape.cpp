@@ -230,7 +230,6 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   S.group.assign(F, -1);
   S.core_feature.assign(F, -1);
   S.closest_junction.assign(F, -1);
-  S.tip_junction = find_tip_junctions(sk, S.features, S.symmetry.links, opt.tip_junctions);
   for (int f = 0; f < F; ++f) {
     const int v = S.features[f].node;
     const int p = S.structure.part[v];
@@ -298,23 +297,10 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   for (int f = 0; f < F; ++f) sources[f] = S.features[f].surface_vertex;
   const Eigen::MatrixXd D = heat.distances(sources);
   S.distance_profile = distance_profiles(mesh, D, opt.profile);
-  // The IC table's distances: a junction's column measures from its ring of mapped vertices.
-  Eigen::MatrixXd D_ic = D;
-  if (opt.ic_junction_rings && static_cast<int>(S.skeleton.vertex_node.size()) == mesh.n_vertices()) {
-    std::vector<std::vector<int>> ring(N);
-    for (int v = 0; v < mesh.n_vertices(); ++v) {
-      const int node = S.skeleton.vertex_node[v];
-      if (node >= 0 && node < N) ring[node].push_back(v);
-    }
-    for (int f = 0; f < F; ++f) {
-      const std::vector<int>& r = ring[S.features[f].node];
-      if (S.features[f].kind != NodeKind::End && !r.empty()) D_ic.col(f) = heat.distance(r);
-    }
-  }
   t_geo.stop();
   {
     ScopedStageTimer t(S.timings, "ic_table");
-    S.ic = std::make_shared<IntersectionConfiguration>(mesh, D_ic, opt.ic);
+    S.ic = std::make_shared<IntersectionConfiguration>(mesh, D, opt.ic);
   }
   report_progress(opt.progress, "prepare", 0.9);
   {
@@ -334,22 +320,13 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     // `orientation_centre_width`): an intrinsic point where the three distance
     // gradients spread out. h = n·(g_a×g_b + g_b×g_c + g_c×g_a), with g the unit gradients
     // at x*. Junction surface vertices are not corresponding points (front or back of the
-    // torso), so triples with a junction are left at 0 (not used by the test) -- except, with
-    // `orientation_paired_junctions`, a non-core junction with a symmetric partner (a hand with
-    // fingers at the far end of an arm): it is an extremity of the body, far from the centres.
+    // torso), so triples with a junction are left at 0 (not used by the test).
     std::vector<std::vector<int>> faces_at(mesh.n_vertices());
     for (int fi = 0; fi < mesh.n_faces(); ++fi)
       for (int k = 0; k < 3; ++k) faces_at[mesh.F(fi, k)].push_back(fi);
     std::vector<int> ends;
-    std::vector<bool> is_core(N, false);
-    for (int c : S.structure.core_nodes) is_core[c] = true;
-    for (int f = 0; f < F; ++f) {
-      const int v = S.features[f].node;
+    for (int f = 0; f < F; ++f)
       if (S.features[f].kind == NodeKind::End) ends.push_back(f);
-      else if (opt.orientation_paired_junctions && S.features[f].kind == NodeKind::Junction && !is_core[v] &&
-               S.symmetry.partner_of(v) >= 0)
-        ends.push_back(f);  // a hand with fingers: the far end of a symmetric limb
-    }
     S.orientation_node.assign(F, false);
     for (int f : ends) S.orientation_node[f] = true;
     const bool canonical = opt.orientation_method == OrientationMethod::CanonicalForm;

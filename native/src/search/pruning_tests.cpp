@@ -9,13 +9,7 @@ namespace symcorr::detail {
 
 bool test_kind(const SearchContext& c, int p, int q) {
   const NodeKind kp = c.P.features[p].kind, kq = c.Q.features[q].kind;
-  // A tip junction (a hand whose fingers the skeleton resolved as stubs) may match an end.
-  auto tip = [&c](const PreparedShape& S, int f) {
-    return c.opt.tip_junctions_match_ends && f < static_cast<int>(S.tip_junction.size()) && S.tip_junction[f];
-  };
-  const bool kinds = kp == kq || (kp != NodeKind::End && kq != NodeKind::End) ||
-                     (kp == NodeKind::End && tip(c.Q, q)) || (kq == NodeKind::End && tip(c.P, p));
-  if (!kinds) return false;
+  if (kp != kq && (kp == NodeKind::End || kq == NodeKind::End)) return false;
   // Sub-skeletons must have a comparable share of their skeleton's length: a prop cut off
   // by a weak connecter (a small share) does not match a limb of a one-piece figure.
   return relative_difference(c.P.part_share[p], c.Q.part_share[q]) <= c.opt.part_share_tolerance;
@@ -46,13 +40,10 @@ namespace {
 // matched (pj, qj). A pair with a non-finite value (no path: across a weak connecter) on both
 // sides is skipped; on one side only, it fails when `finite_on_both` is set, else it is skipped.
 // Takes the transposes, so that row p of M is the contiguous column p.
-// With `min_length` > 0, a pair whose path lengths (eq. 3.3) are both below it is skipped.
 bool paths_agree(const Eigen::MatrixXd& MP_t, const Eigen::MatrixXd& MQ_t, const SearchContext& c, int p, int q,
-                 double tol, bool finite_on_both = false, double min_length = 0.0) {
+                 double tol, bool finite_on_both = false) {
   const double* a_col = MP_t.data() + static_cast<Eigen::Index>(p) * MP_t.rows();
   const double* b_col = MQ_t.data() + static_cast<Eigen::Index>(q) * MQ_t.rows();
-  const double* la = c.path_length_p_t.data() + static_cast<Eigen::Index>(p) * c.path_length_p_t.rows();
-  const double* lb = c.path_length_q_t.data() + static_cast<Eigen::Index>(q) * c.path_length_q_t.rows();
   for (const auto& [pj, qj] : c.matched) {
     const double a = a_col[pj], b = b_col[qj];
     const bool fa = std::isfinite(a), fb = std::isfinite(b);
@@ -60,7 +51,7 @@ bool paths_agree(const Eigen::MatrixXd& MP_t, const Eigen::MatrixXd& MQ_t, const
       if (finite_on_both && fa != fb) return false;
       continue;
     }
-    if (relative_difference(a, b) > tol && !(la[pj] < min_length && lb[qj] < min_length)) return false;
+    if (relative_difference(a, b) > tol) return false;
   }
   return true;
 }
@@ -73,8 +64,7 @@ bool test_path_length(const SearchContext& c, int p, int q) {
 }
 
 bool test_path_radius(const SearchContext& c, int p, int q) {
-  return paths_agree(c.path_radius_p_t, c.path_radius_q_t, c, p, q, c.opt.path_radius_tolerance, false,
-                     c.opt.path_radius_min_length);
+  return paths_agree(c.path_radius_p_t, c.path_radius_q_t, c, p, q, c.opt.path_radius_tolerance);
 }
 
 bool test_topology(const SearchContext& c, int p, int q) {

@@ -334,24 +334,6 @@ TriangleMesh make_humanoid_with_feet(const ShapeOptions& opts) {
   return mesh_from_primitives(p, opts);
 }
 
-TriangleMesh make_humanoid_with_stubby_hands(double palm, double finger, const ShapeOptions& opts) {
-  require(positive_finite(palm) && positive_finite(finger), "make_humanoid_with_stubby_hands: need palm, finger > 0");
-  std::vector<Primitive> p = humanoid_primitives();
-  const double c = std::cos(35.0 * kPi / 180.0), s = std::sin(35.0 * kPi / 180.0);
-  for (double side : {1.0, -1.0}) {
-    const Eigen::Vector3d dir(side * c, 0, -s);
-    const Eigen::Vector3d hand = Eigen::Vector3d(side * 0.2, 0, 1.45) + 0.62 * dir;
-    p.push_back(Primitive::sphere(hand, palm));  // palm
-    for (double turn : {-1.0, 1.0}) {            // two fingers, ±20° from the arm in its plane
-      const double a = turn * 20.0 * kPi / 180.0;
-      const Eigen::Vector3d d(dir.x() * std::cos(a) - dir.z() * std::sin(a), 0,
-                              dir.x() * std::sin(a) + dir.z() * std::cos(a));
-      p.push_back(Primitive::capsule(hand, hand + finger * d, 0.03, 0.022));
-    }
-  }
-  return mesh_from_primitives(p, opts);
-}
-
 TriangleMesh make_torus(double major, double minor, const ShapeOptions& opts) {
   require(positive_finite(major) && positive_finite(minor) && minor < major,
           "make_torus: need 0 < minor < major");

@@ -12,6 +12,7 @@
 #include "symcorr/core/disjoint_sets.h"
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/point_index.h"
+#include "symcorr/core/surface_frame.h"
 #include "symcorr/core/topology.h"
 #include "symcorr/skeleton/decimate_tracked.h"
 #include "symcorr/skeleton/fill_holes.h"
@@ -246,27 +247,36 @@ constexpr double kQuantization = 1.0 / (1 << 20);
 }  // namespace
 
 SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions& opt) {
-  // Option canonical_frame. The contraction and the decimation react to rounding: a copy of a mesh
-  // moved by 0.1 (or scaled by 100) gives another skeleton (SHREC ant 81: 306 vs 299 nodes), and at tiny scales CGAL's
-  // absolute tolerances coarsen it (a 1e-6-sized humanoid: 71 instead of 194 nodes). So every
-  // extraction runs on a working copy in bounding-box units — (V - min corner) / diagonal — snapped to
-  // a 2^-20 grid: moved and scaled copies give bit-identical working copies (but for coordinates on
-  // a grid boundary), hence the same skeleton, mapped back to the mesh's frame.
+  // Option canonical_frame. The contraction, the decimation and the level-set voxels react to the
+  // frame and to rounding: a rotated, moved or scaled copy of a mesh gave another skeleton (CGAL's
+  // cow rotated: 200 nodes instead of 226), and at tiny scales CGAL's absolute tolerances coarsen it.
+  // So every extraction runs on a working copy in the surface's own frame (core/surface_frame.h),
+  // in bounding-box units of that frame — (L - min corner) / diagonal — snapped to a 2^-20 grid:
+  // rotated, moved and scaled copies give the same working copy (but for coordinates on a grid
+  // boundary), hence the same skeleton, mapped back to the mesh's frame.
   if (!opt.canonical_frame) return extract_skeleton_normalized(mesh, opt);
   const MeshReport report = validate_mesh(mesh);  // throws on unusable input
   const double D = report.bbox_diagonal;
   if (!(D > 0.0) || !std::isfinite(D)) return extract_skeleton_normalized(mesh, opt);
+  const SurfaceFrame frame = surface_frame(mesh);
+  const Eigen::MatrixXd L = frame.to_local(mesh.V);
   Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::RowVector3d hi = -lo;
   for (int f = 0; f < mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) lo = lo.cwiseMin(mesh.V.row(mesh.F(f, k)));
+    for (int k = 0; k < 3; ++k) {
+      lo = lo.cwiseMin(L.row(mesh.F(f, k)));
+      hi = hi.cwiseMax(L.row(mesh.F(f, k)));
+    }
+  const double DL = (hi - lo).norm();
+  if (!(DL > 0.0) || !std::isfinite(DL)) return extract_skeleton_normalized(mesh, opt);
   TriangleMesh unit = mesh;
-  unit.V = (((mesh.V.rowwise() - lo) / D).array() / kQuantization).round() * kQuantization;
+  unit.V = (((L.rowwise() - lo) / DL).array() / kQuantization).round() * kQuantization;
   for (Eigen::Index i = 0; i < unit.V.size(); ++i)
     if (!std::isfinite(unit.V.data()[i])) unit.V.data()[i] = 0.0;  // unreferenced vertices far away
   SkeletonResult res = extract_skeleton_normalized(unit, opt);
-  res.skeleton.positions = (res.skeleton.positions * D).rowwise() + lo;
-  res.skeleton.radius *= D;
-  for (auto& c : res.components) c.area *= D * D;
+  res.skeleton.positions = frame.to_world((res.skeleton.positions * DL).rowwise() + lo);
+  res.skeleton.radius *= DL;
+  for (auto& c : res.components) c.area *= DL * DL;
   res.mesh_report = report;
   return res;
 }

@@ -82,26 +82,6 @@ struct WorkGraph {
   }
 };
 
-// A tip junction: all of its branches but one end at end nodes, each of those is
-// shorter than `max_stub`, and the one other branch (the limb) is at least `min_limb`
-// long. It is the end of a limb (a hand or a paw) whose fingers or claws the skeleton
-// resolved as short spurs; a hip with two legs or a chest whose arms were cut short
-// is not one.
-bool is_tip_junction(const WorkGraph& g, int j, double max_stub, double min_limb) {
-  int inner = 0;
-  double limb = 0.0;
-  for (int first : g.adj[j]) {
-    const WorkGraph::Chain ch = g.walk(j, first);
-    if (!ch.ok || g.degree(ch.end) != 1) {
-      ++inner;
-      limb = ch.length;
-    } else if (ch.length >= max_stub) {
-      return false;
-    }
-  }
-  return inner == 1 && limb >= min_limb;
-}
-
 }  // namespace
 
 CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D,
@@ -174,15 +154,6 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
       std::vector<int> nodes;
     };
     std::vector<Spur> spurs;
-    // Whether a junction is a tip junction, once per junction and pass (its spurs share the answer).
-    std::map<int, bool> tip_of;
-    auto tip_junction = [&](int j) {
-      auto it = tip_of.find(j);
-      if (it == tip_of.end())
-        it = tip_of.emplace(j, is_tip_junction(g, j, o.tip_stub_radius_factor * rad[j],
-                                               o.tip_limb_radius_factor * rad[j])).first;
-      return it->second;
-    };
     for (int s = 0; s < n; ++s) {
       if (!g.alive[s] || g.degree(s) != 1) continue;
       const WorkGraph::Chain ch = g.walk(s, *g.adj[s].begin());
@@ -195,8 +166,7 @@ CleanupStats cleanup_skeleton(Skeleton& skel, const TriangleMesh& mesh, double D
       for (int x : sp.nodes)
         for (int v : verts_of[x])
           extent = std::max(extent, (mesh.V.row(v).transpose() - g.pos[cur]).norm());
-      const bool tip_stub = o.tip_stub_radius_factor > 0 && tip_junction(cur);
-      if (sp.length < spur_len || extent < o.spur_radius_factor * rad[cur] || tip_stub)
+      if (sp.length < spur_len || extent < o.spur_radius_factor * rad[cur])
         spurs.push_back(std::move(sp));
     }
     if (spurs.empty()) break;

@@ -147,31 +147,6 @@ SymmetryInfo detect_symmetry(const Skeleton& skel, const std::vector<bool>& is_f
         if (sc >= o.pair_threshold) pairs_at[j].push_back({j, L[a], L[b], sc, ea, eb});
       }
   }
-  if (o.axis_pairs_yield) {
-    // A pair whose two links lead to junctions with symmetric pairs of their own is two segments
-    // of a body axis (the thorax to the front and to the rear legs of an ant), not two limbs,
-    // when the junction also has a limb pair (links to nodes that carry no symmetry): drop it.
-    auto axis_like = [&](const SymmetricLinkPair& p) {
-      // The links' own far ends (before any extension through a junction).
-      for (int l : {p.link_a, p.link_b}) {
-        const int e = oriented(info.links[l], p.junction).to;
-        if (e == p.junction || deg[e] < 3 || pairs_at[e].empty()) return false;
-      }
-      return true;
-    };
-    std::vector<std::vector<SymmetricLinkPair>> kept(n);
-    for (int j = 0; j < n; ++j)
-      for (const auto& p : pairs_at[j]) {
-        bool yield = false;
-        if (axis_like(p))
-          for (const auto& q : pairs_at[j])
-            if (q.link_a != p.link_a && q.link_a != p.link_b && q.link_b != p.link_a && q.link_b != p.link_b &&
-                !axis_like(q))
-              yield = true;
-        if (!yield) kept[j].push_back(p);
-      }
-    pairs_at = std::move(kept);
-  }
   for (int j = 0; j < n; ++j) {
     if (deg[j] < 3) continue;
     const auto& L = at[j];

@@ -48,9 +48,9 @@ TEST(StructureDiagnosisTest, separate_prop_is_cut_off_by_a_weak_connecter) {
 }
 
 TEST(StructureDiagnosisTest, core_loop_is_broken_by_genus_reduction) {
-  // Humanoid whose right hand touches the right hip: fuse a bar from hand to hip.
+  // Humanoid whose hands touch its hips: fuse a bar from each hand to its thigh (both sides, so that
+  // the body keeps its mirror symmetry and its symmetry axis: the loops then run through core nodes).
   std::vector<Primitive> prims = humanoid_primitives();
-  // Bar from the right hand region to the right thigh.
   TriangleMesh plain = make_humanoid();
   const Skeleton s0 = extract_skeleton(plain).skeleton;
   int hand = -1;
@@ -61,6 +61,7 @@ TEST(StructureDiagnosisTest, core_loop_is_broken_by_genus_reduction) {
   ASSERT_GE(hand, 0);
   const Eigen::Vector3d h = s0.positions.row(hand).transpose();
   prims.push_back(Primitive::capsule(h, Eigen::Vector3d(0.2, h[1], 0.75), 0.05));
+  prims.push_back(Primitive::capsule(Eigen::Vector3d(-h[0], h[1], h[2]), Eigen::Vector3d(-0.2, h[1], 0.75), 0.05));
   const TriangleMesh glued = mesh_from_primitives(prims);
   const Skeleton s = extract_skeleton(glued).skeleton;
   ASSERT_GE(skeleton_cycle_count(s), 1);
@@ -238,26 +239,17 @@ struct BrokenAxis {
 
 }  // namespace
 
-TEST(StructureDiagnosisTest, axes_joined_by_one_link_scope_together) {
-  DiagnosisOptions joined, thesis;
-  joined.join_adjacent_cores = true;
-  thesis.join_adjacent_cores = false;
-  const BrokenAxis adjacent(false);
-  std::vector<bool> f(adjacent.s.n_nodes(), true);
-  const StructureInfo a = diagnose_structure(adjacent.s, adjacent.sym, f, joined);
-  EXPECT_TRUE(a.weak_connecters.empty());
-  EXPECT_EQ(a.n_parts, 1);
-  EXPECT_EQ(a.core_nodes.size(), 4u);
-  // Every core path still dominates its own nodes (trunk distances are per core path).
-  EXPECT_EQ(a.core_of[0], 0);
-  EXPECT_EQ(a.core_of[3], 1);
-  const StructureInfo t = diagnose_structure(adjacent.s, adjacent.sym, f, thesis);
-  EXPECT_EQ(t.weak_connecters.size(), 1u);
-  EXPECT_EQ(t.n_parts, 2);
-  // Axes joined through another junction (with a branch of its own) are not one body.
-  const BrokenAxis apart(true);
-  std::vector<bool> g(apart.s.n_nodes(), true);
-  const StructureInfo b = diagnose_structure(apart.s, apart.sym, g, joined);
-  EXPECT_EQ(b.weak_connecters.size(), 1u);
-  EXPECT_EQ(b.n_parts, 2);
+TEST(StructureDiagnosisTest, two_dominating_axes_are_scoped_apart) {
+  // Components scoping (thesis): two major core paths each dominate their own nodes, and the edge
+  // between their domains becomes a weak connecter, whether the axes touch through one link or
+  // through another junction.
+  for (const bool middle : {false, true}) {
+    const BrokenAxis shape(middle);
+    std::vector<bool> f(shape.s.n_nodes(), true);
+    const StructureInfo st = diagnose_structure(shape.s, shape.sym, f);
+    EXPECT_EQ(st.weak_connecters.size(), 1u) << "middle " << middle;
+    EXPECT_EQ(st.n_parts, 2) << "middle " << middle;
+    EXPECT_EQ(st.core_of[0], 0);
+    EXPECT_EQ(st.core_of[3], 1);
+  }
 }

@@ -65,8 +65,11 @@ TEST(MatchTest, orientation_test_rejects_the_mirror_correspondence) {
   // The mirrored humanoid is the same surface with left and right swapped in the
   // vertex order. With the orientation test the matcher must pick the
   // orientation-preserving correspondence: matched points coincide in space.
-  const PreparedShape& P = humanoid();
+  // The humanoid has feet pointing forwards: a figure that is symmetric front to back as well
+  // (`make_humanoid`, all in one plane) has a rotation that swaps left and right and keeps the
+  // orientation, so no orientation cue can tell its sides apart.
   const MatchOptions o = MatchOptions::for_mode(MatchMode::Thesis);
+  const PreparedShape P = prepare_shape(make_humanoid_with_feet(), o.prepare);
   const PreparedShape Q = prepare_shape(mirrored(P.mesh), o.prepare);
   const MatchResult r = match_prepared(P, Q, o);
   ASSERT_GE(r.matches.size(), 5u) << r.reason;

@@ -65,31 +65,6 @@ TEST(ExplainCorrespondenceTest, a_junction_matched_to_an_end_is_rejected_by_the_
     EXPECT_NE(x.failed_test, static_cast<int>(PruneTest::Kind));
 }
 
-TEST(ExplainCorrespondenceTest, a_tip_junction_may_match_an_end_unless_switched_off) {
-  // Flag a junction of a copy of the humanoid as a tip junction (a hand with stubby fingers): the
-  // kind test then lets it match an end of the other shape, in either direction.
-  const PreparedShape& P = humanoid();
-  const int junction = first_feature(P, NodeKind::Junction), end = first_feature(P, NodeKind::End);
-  ASSERT_GE(junction, 0);
-  ASSERT_GE(end, 0);
-  PreparedShape T = P;
-  T.tip_junction.assign(T.n_features(), false);
-  T.tip_junction[junction] = true;
-  auto kind_failures = [&](const PreparedShape& A, const PreparedShape& B, int a, int b, const SearchOptions& o) {
-    int n = 0;
-    for (const auto& x : explain_correspondence(A, B, {{a, b}}, o)) n += x.failed_test == static_cast<int>(PruneTest::Kind);
-    return n;
-  };
-  SearchOptions o;
-  EXPECT_EQ(kind_failures(T, P, junction, end, o), 0);
-  EXPECT_EQ(kind_failures(P, T, end, junction, o), 0);
-  EXPECT_EQ(kind_failures(P, P, junction, end, o), 1);  // unflagged: still rejected
-  o.tip_junctions_match_ends = false;                    // electors mode's setting
-  EXPECT_EQ(kind_failures(T, P, junction, end, o), 1);
-  EXPECT_EQ(MatchOptions::for_mode(MatchMode::Electors).search.tip_junctions_match_ends, false);
-  EXPECT_EQ(MatchOptions::for_mode(MatchMode::Thesis).search.tip_junctions_match_ends, true);
-}
-
 TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_incomparable_cores) {
   // A copy of the humanoid whose trunk distances are all doubled fails the trunk test somewhere
   // on the identity; when its core share is also made very different and
@@ -189,14 +164,14 @@ TEST(ExplainCorrespondenceTest, spatial_test_passes_when_one_frame_cannot_be_inv
 }
 
 TEST(ExplainCorrespondenceTest, spatial_test_does_not_invert_a_flat_frame) {
-  // Q is P with its MDS embedding flattened to 2 % of its height: every target frame of three
-  // references is nearly flat (four feet on one ground plane), its inverse map blows up, and the
-  // target -> source check rejects pairs of the identity. With `spatial_flat_volume` such a frame
+  // Q is P with its MDS embedding flattened to 2 % along its first axis: every target frame of
+  // three references is nearly flat (like four feet on one ground plane), its inverse map blows up,
+  // and the target -> source check rejects pairs of the identity. With `spatial_flat_volume` such a frame
   // is only mapped onto, never inverted, and the identity passes.
   // The quadruped's skeleton spreads in three dimensions (the humanoid's lies nearly in a plane).
   static const PreparedShape P = prepare_shape(make_quadruped(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
   PreparedShape Q = P;
-  Q.embedding.positions.col(2) *= 0.02;  // the principal axis of least spread
+  Q.embedding.positions.col(0) *= 0.02;
   SearchOptions o;
   o.spatial_references = 3;  // the rule applies to three-vector frames
   ASSERT_GT(o.spatial_flat_volume, 0.0);
@@ -233,33 +208,3 @@ TEST(ExplainCorrespondenceTest, trunk_test_is_skipped_between_differently_broken
   EXPECT_GE(trunk_failures(o), 1);
 }
 
-TEST(ExplainCorrespondenceTest, path_radius_of_two_short_paths_is_not_compared) {
-  const PreparedShape& P = humanoid();
-  ASSERT_GE(P.n_features(), 3);
-  // Q: the same shape whose mean radius along the path between two features is three times P's.
-  PreparedShape Q = P;
-  const std::vector<int> order = search_order(P, MatchMode::Thesis);
-  const int f = order[0], g = order[1];
-  Q.path_radius(f, g) = Q.path_radius(g, f) = 3.0 * P.path_radius(f, g);
-  std::vector<std::pair<int, int>> identity;
-  for (int k = 0; k < P.n_features(); ++k) identity.push_back({k, k});
-  auto radius_failures = [&](const PreparedShape& A, const PreparedShape& B, const SearchOptions& o) {
-    int n = 0;
-    for (const auto& v : explain_correspondence(A, B, identity, o))
-      n += v.failed_test == static_cast<int>(PruneTest::PathRadius);
-    return n;
-  };
-  SearchOptions o;
-  o.path_radius_min_length = 0;
-  EXPECT_EQ(radius_failures(P, Q, o), 1);  // the thesis compares every path
-  // Both paths short (a share of the sub-skeleton below the threshold): a handful of nodes, not compared.
-  PreparedShape Ps = P, Qs = Q;
-  Ps.path_length(f, g) = Ps.path_length(g, f) = 0.01;
-  Qs.path_length(f, g) = Qs.path_length(g, f) = 0.01;
-  o.path_radius_min_length = 0.05;
-  EXPECT_EQ(radius_failures(Ps, Qs, o), 0);
-  // Paths long enough: compared again.
-  Qs.path_length(f, g) = Qs.path_length(g, f) = 0.2;
-  Ps.path_length(f, g) = Ps.path_length(g, f) = 0.2;
-  EXPECT_EQ(radius_failures(Ps, Qs, o), 1);
-}

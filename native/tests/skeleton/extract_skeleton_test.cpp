@@ -275,7 +275,9 @@ TEST(ExtractSkeletonTest, canonical_frame_gives_the_same_skeleton_for_moved_and_
   // without the option a 1e-6-sized copy is coarsened by CGAL's absolute tolerances
   TriangleMesh tiny = base;
   tiny.V *= 1e-6;
-  EXPECT_LT(extract_skeleton(tiny).skeleton.n_nodes(), ref.skeleton.n_nodes());
+  SkeletonOptions raw;
+  raw.canonical_frame = false;
+  EXPECT_LT(extract_skeleton(tiny, raw).skeleton.n_nodes(), ref.skeleton.n_nodes());
 }
 
 }  // namespace

@@ -13,8 +13,7 @@
 ///   dominate (arc length ≥ `min_scoping_core_share` × the longest): a point
 ///   axis at a hand (fingers symmetric about the palm) or a short axis of a
 ///   head is a local symmetry of a part of the figure, not the centre of
-///   another object, and must not cut its arm off the body. Core paths joined by a single
-///   link (`join_adjacent_cores`) are one broken axis of one body and scope together.
+///   another object, and must not cut its arm off the body.
 /// - **Unity adjusting**: for every symmetric pair (a, b) of junctions/ends,
 ///   links at `a` with no counterpart at `b` (compared by length) that lead on
 ///   to another junction are glued-on parts: `a` is a gluing point and the
@@ -47,13 +46,6 @@ struct DiagnosisOptions {
   /// path dominates (thesis wording). Measured: TOSCA michael0 has a point axis at one hand,
   /// which cut the body into 4 sub-skeletons that michael1 (one axis) does not have.
   double min_scoping_core_share = 0.25;
-  /// Components scoping: two core paths joined by a single link (junction to junction, with no
-  /// feature node between) are one body and scope together, no weak connecter between their
-  /// domains (the axis broke where one link fell below the axis threshold). Default on since
-  /// session 5: SHREC ant 84 had its body cut in two (sub-skeleton shares 0.38 / 1.0), so the
-  /// kind test rejected most true pairs; over the harness (2 translated copies) shrec-ant
-  /// 0.34 → 0.45 strict, every other pair unchanged.
-  bool join_adjacent_cores = true;
 };
 
 /// Result of `diagnose_structure`. Node arrays have #N entries, edge arrays #E.

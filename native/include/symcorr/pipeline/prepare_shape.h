@@ -49,11 +49,6 @@ struct PrepareOptions {
   SkeletonEmbeddingOptions embedding;  ///< MDS options (the thesis uses 20 SMACOF iterations; default 100)
   ICOptions ic;                        ///< fuzzy-geodesic table options
   DistanceProfileOptions profile;      ///< sampling of the features' geodesic distance profiles
-  /// Fuzzy geodesics of a junction feature start from its *ring* (the surface vertices the skeleton
-  /// maps to the junction node: the body's cross-section there) instead of its single closest
-  /// vertex, which lies on the belly of one shape and the back of the other; ends keep their tip.
-  /// Default on (see docs/engine.md §7 for the measurement).
-  bool ic_junction_rings = true;
   /// Trunk distance (eq. 3.2) normalization: true (default) divides by the largest trunk distance
   /// among the features of the same core path that have a symmetric partner (the paired limbs,
   /// which both shapes share), falling back to the largest of all when none has a partner; false
@@ -63,12 +58,6 @@ struct PrepareOptions {
   /// the largest of all is used. One pair is one limb's length, and a short limb then puts every other
   /// feature near 2 (SHREC ant 83 copy 1, whose symmetry found one pair). Default 2.
   int trunk_min_pairs = 2;
-  /// Tip junctions (`find_tip_junctions`: a junction ending a limb whose other links are stubby
-  /// fingers) may match an end node in the search's kind test; `stub_factor` 0 = off.
-  TipJunctionRule tip_junctions;
-  /// Orientation test: a junction feature with a symmetric partner that is not a core node (a hand
-  /// with fingers at the far end of an arm) takes part in handedness triples like an end; default on.
-  bool orientation_paired_junctions = true;
   /// Orientation test: handedness of a triple is averaged over its fuzzy geodesic centre, the
   /// surface where d_a + d_b + d_c exceeds its minimum by less than 4 w, weighted by
   /// area·exp(−excess / w), w = this × sqrt(area); 0 = at the single vertex of the minimum (the

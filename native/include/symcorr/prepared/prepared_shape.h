@@ -38,7 +38,6 @@ struct PreparedShape {
   std::vector<double> trunk;                 ///< #F normalized trunk distance (NaN without a dominating core)
   double core_share = 0.0;                   ///< core-path length / skeleton length (NaN without a core path)
   std::vector<int> closest_junction;         ///< #F closest junction feature (-1 if none)
-  std::vector<bool> tip_junction;            ///< #F junction that ends a limb and may match an end (find_tip_junctions)
   std::vector<int> partner;                  ///< #F symmetric partner feature (-1 if none)
   std::vector<int> symmetry_core;            ///< #F feature id of the node's symmetry core (-1 if none)
   std::vector<int> group;                    ///< #F group-similarity id (-1 if none)

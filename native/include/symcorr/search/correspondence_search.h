@@ -53,8 +53,6 @@ struct SearchOptions {
   MatchMode mode = MatchMode::Thesis;        ///< method; default thesis
   bool partial = true;                       ///< allow matching a feature to nothing; default on
   bool match_kinds = true;                   ///< only junction↔junction and end↔end; default on
-  bool tip_junctions_match_ends = true;      ///< ... except that a tip junction (PreparedShape::tip_junction, a hand
-                                             ///<     with stubby fingers) may match an end; default on (off in electors mode)
   double part_share_tolerance = 0.5;         ///< kind test also compares the features' sub-skeleton length shares; default 0.5
   /// ε_C of eq. 3.1; default 0.35 (session 7; 0.25 until then). Centricity is normalized by the
   /// sub-skeleton's most eccentric node, a long tail on TOSCA cat0 (legs ≈ 0.73) and a paw on dog0
@@ -88,16 +86,6 @@ struct SearchOptions {
   bool trunk_same_core_count = true;
   double path_length_tolerance = 0.5;        ///< eq. 3.3 (thesis reuses ε_C; separate here); default 0.5
   double path_radius_tolerance = 0.6;        ///< eq. 3.4; default 0.6
-  /// Path-radius test: a matched pair whose paths on both shapes are shorter than this (path length
-  /// as in eq. 3.3: a share of the sub-skeleton's length) is not compared; 0 = every pair (the thesis;
-  /// electors mode). Default 0.05 since session 10. The radius of eq. 3.4 is the mean over the path's
-  /// skeleton nodes, and a short path has only a handful of them, some inside a junction's thick
-  /// branching region or not, as the contraction happened to place them: SHREC armadillo 283's ear
-  /// and chest junction, 0.08 of the skeleton apart, have a mean radius of 0.81 against 1.54 on 284.
-  /// Harness (4 copies, mean thesis strict over the categories): 0 → 0.960, 0.05 / 0.08 / 0.1 →
-  /// 0.962 (michael0 → gorilla1 0.94 → 1.00, dog0 → horse0 0.86 → 0.89, david0 → gorilla1 recall
-  /// 1.00 → 0.95; no category loses strict precision), 0.15 → 0.949 (cat0 → cat1 turns on two copies).
-  double path_radius_min_length = 0.05;
   /// Path-length test: two features joined by a path on one shape must be joined by one on the
   /// other. Paths do not cross weak connecters, so this keeps every matched sub-skeleton of one
   /// shape inside one sub-skeleton of the other: the second of two touching figures, cut off by

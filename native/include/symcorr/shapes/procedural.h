@@ -146,13 +146,6 @@ TriangleMesh make_humanoid(const ShapeOptions& opts = {});
 /// orientation cue can tell its left from its right.
 TriangleMesh make_humanoid_with_feet(const ShapeOptions& opts = {});
 
-/// \brief `make_humanoid` whose hands are palms (spheres of radius `palm`) with two stubby fingers
-/// each (capsules `finger` long beyond the palm centre, 40° apart in the arm's plane): the skeleton
-/// then ends each arm in a junction with two short end links, where `make_humanoid` has one end
-/// (a *tip junction*, features/feature_nodes.h). Defaults: palm 0.065, finger 0.17 (with fingers of
-/// 0.09 the skeleton clean-up removes them as spurs and each arm ends in one end node).
-TriangleMesh make_humanoid_with_stubby_hands(double palm = 0.065, double finger = 0.17, const ShapeOptions& opts = {});
-
 /// \brief Torus around the z axis (major radius `major`, tube radius `minor`,
 /// centred at the origin). Expected skeleton: a single cycle (1 loop, no end,
 /// no junction). Genus 1 (Euler characteristic 0).

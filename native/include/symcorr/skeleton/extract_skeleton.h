@@ -39,11 +39,10 @@ struct SkeletonOptions {
   double level_set_voxel_ratio = 1.0 / 150.0;  ///< voxel size of the level-set proxy, × D; default 1/150
   double min_component_area_ratio = 0.01;  ///< components below this fraction of the total area get no skeleton
                                            ///< of their own (their vertices join the nearest node); default 0.01
-  bool canonical_frame = false;            ///< run on a copy in bounding-box units snapped to a 2^-20 grid, so moved
-                                           ///< and scaled copies of a mesh give the same skeleton (and tiny meshes are
-                                           ///< not coarsened by CGAL's absolute tolerances). Off by default: it changes
-                                           ///< skeletons at the rounding level and the engine's figures with them
-                                           ///< (docs/status.md); default false
+  bool canonical_frame = true;             ///< run on a copy in the surface's own frame (core/surface_frame.h), in
+                                           ///< bounding-box units snapped to a 2^-20 grid, so rotated, moved and
+                                           ///< scaled copies of a mesh give the same skeleton (and tiny meshes are not
+                                           ///< coarsened by CGAL's absolute tolerances); default true
   ProgressCallback progress;               ///< optional progress callback (stage, fraction)
 };
 

@@ -14,13 +14,6 @@ struct SkeletonCleanupOptions {
   double spur_length_ratio = 0.01;    ///< remove terminal branches shorter than this × D; default 0.01
   double spur_radius_factor = 1.2;    ///< ... or whose surface reaches less than this × the junction radius away
                                       ///<     from the junction (the tip does not stick out of the body); default 1.2
-  double tip_stub_radius_factor = 0.0; ///< at a tip junction (all branches but one end at end nodes, each
-                                      ///<     shorter than this × the junction radius: a hand with stubby
-                                      ///<     fingers) remove those branches, shortest first, until one is left;
-                                      ///<     the limb then ends in one end node, as on a mesh whose hand is a
-                                      ///<     single blob. 0 = off (default; see docs/skeleton.md)
-  double tip_limb_radius_factor = 3.0; ///< ... and only when the junction's one other branch (the limb it ends)
-                                      ///<     is at least this × the junction radius long; default 3
   double junction_merge_factor = 1.0; ///< contract a path between two junctions shorter than this × the larger
                                       ///<     junction radius (one branching region = one junction); default 1.0
   bool merge_junctions_after_refinement = true; ///< apply the junction merge once more after the vertex-map

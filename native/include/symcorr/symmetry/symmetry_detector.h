@@ -50,15 +50,6 @@ struct SymmetryOptions {
   double pair_threshold = 0.6;         ///< minimum covered fraction of the longer link for a symmetric link pair; default 0.6
   double axis_threshold = 0.5;         ///< minimum vote of a central link to become (part of) an axis; default 0.5
   int max_recursion = 3;               ///< depth of pairing below symmetric junction pairs; default 3
-  /// A symmetric link pair whose far ends are both junctions with symmetric pairs of their own
-  /// (two segments of a body axis) is dropped at a junction that also has a disjoint pair that
-  /// is not of that kind (a limb pair). Default on since session 5: SHREC ant 81's thorax
-  /// junction paired its two body segments (score 0.96, above its legs' 0.92), so the axis broke
-  /// into two and the pairing recursion paired front legs with rear legs (4 of its 5 pairs
-  /// wrong; with the rule its 4 pairs are the 4 leg pairs). Harness (2 translated copies) with
-  /// `SearchOptions::spatial_max_stress`: mean thesis strict over the categories 0.913 → 0.928,
-  /// shrec-ant 0.75 ± 0.35 → 0.89 ± 0.16, every other category unchanged.
-  bool axis_pairs_yield = true;
   /// Group similarity: a link joins a group only with two partners scoring at least the
   /// junction's best pair score minus this, or with three partners at all; 1 = every link with
   /// two partners (before session 7). Default 0.15. Two legs alike at 0.99 and a tail like each of

@@ -1,0 +1,99 @@
+#include "symcorr/core/surface_frame.h"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/Geometry>
+
+#include <cmath>
+
+namespace symcorr {
+
+Eigen::MatrixXd SurfaceFrame::to_local(const Eigen::MatrixXd& V) const {
+  return (V.rowwise() - origin) * axes;
+}
+
+Eigen::MatrixXd SurfaceFrame::to_world(const Eigen::MatrixXd& L) const {
+  return (L * axes.transpose()).rowwise() + origin;
+}
+
+SurfaceFrame surface_frame(const TriangleMesh& mesh) {
+  SurfaceFrame frame;
+  double area = 0.0;
+  Eigen::Vector3d first = Eigen::Vector3d::Zero();
+  std::vector<double> face_area(mesh.n_faces(), 0.0);
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
+    const double A = 0.5 * (b - a).cross(c - a).norm();
+    if (!std::isfinite(A) || !(A > 0.0)) continue;
+    face_area[f] = A;
+    area += A;
+    first += A * (a + b + c) / 3.0;
+  }
+  if (!(area > 0.0)) {
+    if (mesh.V.rows() > 0) frame.origin = mesh.V.colwise().mean();
+    return frame;
+  }
+  const Eigen::Vector3d o = first / area;
+  frame.origin = o.transpose();
+  // Exact second moment of each triangle about o: A/12 (a aᵀ + b bᵀ + c cᵀ + s sᵀ), s = a + b + c.
+  Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    if (face_area[f] <= 0.0) continue;
+    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose() - o, b = mesh.V.row(mesh.F(f, 1)).transpose() - o,
+                          c = mesh.V.row(mesh.F(f, 2)).transpose() - o;
+    const Eigen::Vector3d s = a + b + c;
+    C += face_area[f] / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
+  }
+  C /= area;
+  const Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(C);
+  Eigen::Matrix3d R;
+  for (int k = 0; k < 3; ++k) {
+    R.col(k) = eig.eigenvectors().col(2 - k);  // descending moments
+    frame.moments[k] = eig.eigenvalues()[2 - k];
+  }
+  // Third moments along each axis (triangle centroids), normalized by σ³.
+  Eigen::Vector3d third = Eigen::Vector3d::Zero();
+  for (int f = 0; f < mesh.n_faces(); ++f) {
+    if (face_area[f] <= 0.0) continue;
+    const Eigen::Vector3d g = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2)))
+                                  .transpose() / 3.0 - o;
+    for (int k = 0; k < 3; ++k) third[k] += face_area[f] * std::pow(g.dot(R.col(k)), 3);
+  }
+  // An axis whose third moment vanishes (a mirror-symmetric surface) has no sign of its own. The
+  // last such axis takes the sign that makes the frame right-handed; any other one is decided by
+  // the first vertex clearly off its centre plane, which keeps the frame the same under rigid
+  // motions and scaling (vertex order does not change) though not under a renumbering. With every
+  // axis decided and a left-handed result, the least decided axis is turned.
+  const double undecided = 1e-9;
+  int last_undecided = -1;
+  for (int k = 0; k < 3; ++k) {
+    third[k] /= area * std::pow(std::max(frame.moments[k], 1e-300), 1.5);
+    if (std::abs(third[k]) <= undecided) last_undecided = k;
+  }
+  for (int k = 0; k < 3; ++k) {
+    double sign = third[k];
+    if (std::abs(third[k]) <= undecided) {
+      if (k == last_undecided) continue;
+      const double sigma = std::sqrt(std::max(frame.moments[k], 0.0));
+      sign = 0.0;
+      for (int v = 0; v < mesh.n_vertices() && sign == 0.0; ++v) {
+        const double x = (mesh.V.row(v).transpose() - o).dot(R.col(k));
+        if (std::isfinite(x) && std::abs(x) > 1e-3 * sigma) sign = x;
+      }
+    }
+    if (sign < 0.0) R.col(k) = -R.col(k);
+    third[k] = std::abs(third[k]);
+  }
+  if (R.determinant() < 0.0) {
+    int turn = last_undecided;
+    if (turn < 0) {
+      turn = 0;
+      for (int k = 1; k < 3; ++k)
+        if (third[k] < third[turn]) turn = k;
+    }
+    R.col(turn) = -R.col(turn);
+  }
+  frame.axes = R;
+  return frame;
+}
+
+}  // namespace symcorr
