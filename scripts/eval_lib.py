@@ -665,3 +665,38 @@ def two_humans(V, F, L):
     t = t - 0.03 * H * _unit(t)
     Vc, Fc = merge((V, F), (V + t, F))
     return Vc, Fc, {"human_vertices": len(V), "translation": t.tolist(), "height": H}
+
+
+# --------------------------------------------------------------------------- dense map
+
+def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU):
+    """The dense map the add-on transfers with — ``symcorr.landmark_maps`` from the matched
+    features' surface vertices, source → target — scored like the Princeton protocol on ``rows``
+    ground-truth points spread evenly over the ground truth (every (n/rows)-th vertex of an
+    ``index`` pair, every (k/rows)-th row of a ``dense`` pair): the share within tau·sqrt(A_T)
+    (geodesic on the target), its mean error in sqrt(A_T) units and, for ``dense`` pairs, the share
+    within tau of the truth or of its left/right swap. None when fewer than three matches."""
+    sv = {f["id"]: int(f["surface_vertex"]) for f in result["source"]["feature_nodes"]}
+    tv = {f["id"]: int(f["surface_vertex"]) for f in result["target"]["feature_nodes"]}
+    pairs = [(sv[m["source"]], tv[m["target"]]) for m in result["matches"]]
+    if len({p for p in pairs}) < 3:
+        return None
+    _, to_target = symcorr.landmark_maps(S.V, S.F.astype(np.int32), T.V, T.F.astype(np.int32), pairs)
+    to_target = np.asarray(to_target, dtype=np.int64)
+    if gt.form == "index":
+        src = np.unique(np.linspace(0, S.n - 1, rows).astype(np.int64))
+        truth, swap = src, None
+    else:
+        k = np.unique(np.linspace(0, len(gt.LS) - 1, rows).astype(np.int64))
+        src = gt.LS[k]
+        truth = np.array([gt.strict_lm[i][0] for i in k], dtype=np.int64)
+        swap = np.array([gt.swap_lm[i][0] for i in k], dtype=np.int64)
+    solver = T.solver()
+    D = np.asarray(solver.distances([int(v) for v in truth]), dtype=float).reshape(T.n, len(truth))
+    err = D[to_target[src], np.arange(len(truth))] / T.sqrt_area
+    out = {"points": int(len(truth)), "within": float(np.mean(err <= tau)), "mean_error": float(np.mean(err))}
+    if swap is not None:
+        Ds = np.asarray(solver.distances([int(v) for v in swap]), dtype=float).reshape(T.n, len(swap))
+        es = Ds[to_target[src], np.arange(len(swap))] / T.sqrt_area
+        out["within_flip"] = float(np.mean(np.minimum(err, es) <= tau))
+    return out

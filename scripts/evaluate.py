@@ -509,6 +509,8 @@ class Runner:
             ev = E.evaluate(gt, res["matches"], graded, tgt["feature_nodes"], S, T, human_n=human_n,
                             rho=self.args.rho, tau=self.args.tau)
             row.update(ev)
+            if gt.form in ("index", "dense") and not job.composite and not self.args.no_dense_map:
+                row["dense_map"] = E.dense_map_accuracy(symcorr, gt, res, S, T, tau=self.args.tau)
             row["source_features"] = src["feature_nodes"]
             row["target_features"] = tgt["feature_nodes"]
             row["symmetry_pairs"] = [src.get("symmetry_pairs"), tgt.get("symmetry_pairs")]
@@ -699,6 +701,26 @@ def halves_table(rows, modes):
         a, b = means.get(("tuning", m)), means.get(("validation", m))
         if a is not None and b is not None:
             out += ["", "Tuning − validation gap (%s, mean P strict over categories): %+.3f" % (m, a - b)]
+    dense = [r for r in rows if r.get("dense_map")]
+    if dense:
+        out += ["", "Dense map of the result (`symcorr.landmark_maps`, what the add-on transfers with) on the "
+                "same-class pairs: share of %d ground-truth points within %.2f·sqrt(A_T) (target ≥ 0.95 on every "
+                "pair); `flip` also accepts the left/right swap (dense ground truth only)." %
+                (dense[0]["dense_map"]["points"], E.TAU), "",
+                "| half | category | source | target | mode | within | within (flip) | mean error |",
+                "|---|---|---|---|---|---:|---:|---:|"]
+        for r in dense:
+            d = r["dense_map"]
+            out.append("| %s | %s | %s | %s | %s | %.2f | %s | %.3f |" % (
+                r.get("half", "-"), r["category"], mesh_label(r["source"]), mesh_label(r["target"]), r["mode"],
+                d["within"], fmt(d.get("within_flip")), d["mean_error"]))
+        for h in HALVES:
+            for m in modes:
+                ds = [r["dense_map"]["within"] for r in dense if r.get("half") == h and r["mode"] == m]
+                if ds:
+                    out.append("")
+                    out.append("%s, %s: %d of %d same-class pairs ≥ 0.95 (mean %.3f, worst %.2f)." % (
+                        h, m, sum(d >= 0.95 for d in ds), len(ds), sum(ds) / len(ds), min(ds)))
     return out
 
 
@@ -1006,6 +1028,8 @@ def main(argv=None):
     ap.add_argument("--prepare-options", default="", metavar="NAME=X,...",
                     help="preparation options passed to symcorr.prepare (orientation_centre_width, ...)")
     ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
+    ap.add_argument("--no-dense-map", action="store_true",
+                    help="do not score the dense map of same-class pairs (index / dense ground truth)")
     ap.add_argument("--skeleton-cache", metavar="DIR",
                     help="read/store the extracted skeletons in DIR (outside the repo) to speed up repeated runs; "
                          "the measured preparation times then exclude the skeleton")

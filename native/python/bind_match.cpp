@@ -54,12 +54,9 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
     else if (key == "orientation_confidence") o.search.orientation_confidence = x;
     else if (key == "spatial_references") o.search.spatial_references = static_cast<int>(x);
-    else if (key == "spatial_consistent_references") o.search.spatial_consistent_references = x != 0;
-    else if (key == "spatial_condition") o.search.spatial_min_condition = x;
     else if (key == "spatial_both_directions") o.search.spatial_both_directions = x != 0;
     else if (key == "spatial_flat_volume") o.search.spatial_flat_volume = x;
     else if (key == "spatial_max_stress") o.search.spatial_max_stress = x;
-    else if (key == "orientation_max_disagreement") o.search.orientation_max_disagreement = x;
     else if (key == "part_share") o.search.part_share_tolerance = x;
     else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
     else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));

@@ -110,15 +110,11 @@ RowMatrixX3d normalized_embedding(const PreparedShape& S) {
 }
 
 // spatial_map for exactly 3 columns, with fixed-size matrices (same decisions and map).
-Eigen::Matrix3d spatial_map3(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, double min_condition, bool& ok) {
+Eigen::Matrix3d spatial_map3(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y, bool& ok) {
   ok = false;
   const double scale = X.colwise().norm().maxCoeff();
   // sqrt(det(X Xᵀ)) = |det X| for a square X.
   if (!(scale > 0) || std::abs(X.determinant()) < 1e-3 * scale * scale * scale) return Eigen::Matrix3d::Zero();
-  if (min_condition > 0) {
-    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3d>(X).singularValues();
-    if (sv(2) < min_condition * sv(0)) return Eigen::Matrix3d::Zero();
-  }
   ok = true;
   return Y * X.inverse();
 }
@@ -126,20 +122,15 @@ Eigen::Matrix3d spatial_map3(const Eigen::Matrix3d& X, const Eigen::Matrix3d& Y,
 // The linear map A = Y Xᵀ (X Xᵀ)⁻¹ taking the columns of X to those of Y (least squares when there
 // are more than 3 columns; with 3 it is Y X⁻¹, computed with fixed-size matrices: the default,
 // at every node of the search tree). `ok` is false when X cannot define a map: sqrt(det(X Xᵀ))
-// (= |det X| for 3 columns) below 1e-3 × the longest column cubed, or, when `min_condition` > 0,
-// the smallest singular value of X below `min_condition` × the largest.
+// (= |det X| for 3 columns) below 1e-3 × the longest column cubed.
 Eigen::Matrix3d spatial_map(const Eigen::Ref<const Eigen::Matrix3Xd>& X, const Eigen::Ref<const Eigen::Matrix3Xd>& Y,
-                            double min_condition, bool& ok) {
-  if (X.cols() == 3) return spatial_map3(X, Y, min_condition, ok);
+                            bool& ok) {
+  if (X.cols() == 3) return spatial_map3(X, Y, ok);
   ok = false;
   const Eigen::Matrix3d XXt = X * X.transpose();
   const double scale = X.colwise().norm().maxCoeff();
   if (!(scale > 0) || std::sqrt(std::max(0.0, XXt.determinant())) < 1e-3 * scale * scale * scale)
     return Eigen::Matrix3d::Zero();
-  if (min_condition > 0) {
-    const Eigen::Vector3d sv = Eigen::JacobiSVD<Eigen::Matrix3Xd>(X).singularValues();
-    if (sv(2) < min_condition * sv(0)) return Eigen::Matrix3d::Zero();
-  }
   ok = true;
   return (Y * X.transpose()) * XXt.inverse();
 }
@@ -171,8 +162,8 @@ bool polar_distortion_at_most(const Eigen::Matrix3d& A, double tol) {
   return polar_distortion(A) <= tol;
 }
 
-double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, double min_condition, bool& ok) {
-  const Eigen::Matrix3d A = spatial_map(X, Y, min_condition, ok);
+double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, bool& ok) {
+  const Eigen::Matrix3d A = spatial_map(X, Y, ok);
   return ok ? polar_distortion(A) : 0.0;
 }
 
@@ -200,17 +191,12 @@ bool test_spatial(const SearchContext& c, int p, int q) {
   std::pair<int, int> hyp[2];
   int n_hyp = 0;
   if (c.opt.mode == MatchMode::Thesis) {
-    // The partner and core vectors are hypotheses (p's partner corresponds to q's partner); with
-    // `spatial_consistent_references` a hypothesis the partial correspondence already contradicts
-    // (one of them matched to something else) is not used.
-    auto usable = [&](int a, int b) {
-      if (!c.opt.spatial_consistent_references) return true;
-      return c.match_of_p[a] == b || (c.match_of_p[a] < 0 && c.match_of_q[b] < 0);
-    };
+    // The partner and core vectors are hypotheses (p's partner corresponds to q's partner), used
+    // whatever the partial correspondence says of them (the thesis).
     const int ps = c.P.partner[p], qs = c.Q.partner[q];
-    if (ps >= 0 && qs >= 0 && usable(ps, qs)) hyp[n_hyp++] = {ps, qs};
+    if (ps >= 0 && qs >= 0) hyp[n_hyp++] = {ps, qs};
     const int pc = c.P.core_feature[p], qc = c.Q.core_feature[q];
-    if (pc >= 0 && qc >= 0 && pc != p && qc != q && usable(pc, qc)) hyp[n_hyp++] = {pc, qc};
+    if (pc >= 0 && qc >= 0 && pc != p && qc != q) hyp[n_hyp++] = {pc, qc};
   }
   const int n_refs = n_hyp + static_cast<int>(c.matched.size());
   const int limit = c.opt.spatial_references > 0 ? std::max(3, c.opt.spatial_references) : 1 << 30;
@@ -246,8 +232,8 @@ bool test_spatial(const SearchContext& c, int p, int q) {
     }
     // A map that cannot be built (its source frame is near-singular) makes the test pass.
     Eigen::Matrix3d A_pq, A_qp;
-    if (forward) A_pq = spatial_map(X.leftCols(cols), Y.leftCols(cols), c.opt.spatial_min_condition, ok1);
-    if (backward) A_qp = spatial_map(Y.leftCols(cols), X.leftCols(cols), c.opt.spatial_min_condition, ok2);
+    if (forward) A_pq = spatial_map(X.leftCols(cols), Y.leftCols(cols), ok1);
+    if (backward) A_qp = spatial_map(Y.leftCols(cols), X.leftCols(cols), ok2);
     if ((forward && !ok1) || (backward && !ok2)) return true;
     return (!forward || polar_distortion_at_most(A_pq, tol)) && (!backward || polar_distortion_at_most(A_qp, tol));
   };
@@ -281,10 +267,8 @@ bool test_orientation(const SearchContext& c, int p, int q) {
       if ((hp > 0) == (hq > 0)) ++agree;
       else ++disagree;
     }
-  // Default: disagreements may not outnumber agreements. `orientation_max_disagreement` < 1
-  // tightens this to disagree ≤ that share of the decided triples (0: any disagreement rejects).
-  if (c.opt.orientation_max_disagreement >= 1.0) return disagree <= agree;
-  return disagree <= c.opt.orientation_max_disagreement * (agree + disagree);
+  // Disagreements may not outnumber agreements.
+  return disagree <= agree;
 }
 
 }  // namespace symcorr::detail

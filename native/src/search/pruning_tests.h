@@ -42,8 +42,8 @@ bool test_orientation(const SearchContext& c, int p, int q);
 
 /// Rotation distortion ||A − R||_F of the linear map A taking the columns of X to those of Y (least
 /// squares beyond 3 columns), R its polar (closest orthogonal) factor. `ok` is false when X cannot
-/// define a map (nearly singular, or smallest/largest singular value below `min_condition` > 0).
-double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, double min_condition, bool& ok);
+/// define a map (nearly singular).
+double rotation_distortion(const Eigen::Matrix3Xd& X, const Eigen::Matrix3Xd& Y, bool& ok);
 
 /// Whether ||A − R||_F <= tol for a 3×3 map A (R its polar factor), decided from ||A||_F alone when
 /// the bounds (||A|| − √3)² <= ||A − R||² <= (||A|| − 1)² + 2 allow.

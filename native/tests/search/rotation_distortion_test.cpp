@@ -36,7 +36,7 @@ TEST(RotationDistortionTest, rotations_and_reflections_have_none) {
   const Eigen::Matrix3d M = Eigen::Vector3d(1, -1, 1).asDiagonal();  // a mirror
   for (const Eigen::Matrix3d& T : {R, Eigen::Matrix3d(R * M)}) {
     bool ok = false;
-    EXPECT_NEAR(rotation_distortion(X, T * X, 0.0, ok), 0.0, 1e-6);
+    EXPECT_NEAR(rotation_distortion(X, T * X, ok), 0.0, 1e-6);
     EXPECT_TRUE(ok);
   }
 }
@@ -47,7 +47,7 @@ TEST(RotationDistortionTest, equals_the_polar_decomposition) {
     const int cols = 3 + trial % 4;  // 3 columns (exact map) and least squares
     const Eigen::Matrix3Xd X = random_columns(rng, cols), Y = random_columns(rng, cols);
     bool ok = false;
-    const double rd = rotation_distortion(X, Y, 0.0, ok);
+    const double rd = rotation_distortion(X, Y, ok);
     if (!ok) continue;
     EXPECT_NEAR(rd, reference_distortion(X, Y), 1e-6 * (1.0 + rd)) << "trial " << trial;
   }
@@ -58,11 +58,11 @@ TEST(RotationDistortionTest, scaling_is_measured_and_degenerate_frames_refused) 
   const Eigen::Matrix3Xd X = random_columns(rng, 3);
   bool ok = false;
   // A uniform scale by 2: singular values 2, distortion sqrt(3).
-  EXPECT_NEAR(rotation_distortion(X, 2.0 * X, 0.0, ok), std::sqrt(3.0), 1e-9);
+  EXPECT_NEAR(rotation_distortion(X, 2.0 * X, ok), std::sqrt(3.0), 1e-9);
   EXPECT_TRUE(ok);
   Eigen::Matrix3Xd flat = X;
   flat.row(2).setZero();  // coplanar columns: no 3-D map
-  rotation_distortion(flat, X, 0.0, ok);
+  rotation_distortion(flat, X, ok);
   EXPECT_FALSE(ok);
 }
 
@@ -74,7 +74,7 @@ TEST(RotationDistortionTest, bounded_decision_agrees_with_the_value) {
     Eigen::Matrix3Xd X = random_columns(rng, 3), Y = random_columns(rng, 3);
     Y *= scale(rng);
     bool ok = false;
-    const double rd = rotation_distortion(X, Y, 0.0, ok);
+    const double rd = rotation_distortion(X, Y, ok);
     if (!ok) continue;
     const Eigen::Matrix3d A = Y * X.inverse();
     for (double tol : {0.5, 1.5, 2.5, 4.0}) {

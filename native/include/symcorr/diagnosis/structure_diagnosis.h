@@ -43,8 +43,8 @@ struct DiagnosisOptions {
   double unity_length_tolerance = 0.35;  ///< links of symmetric junctions match when their lengths differ by less; default 0.35
   /// Components scoping: core paths shorter than this × the longest core path (a single-node
   /// axis has length 0) do not dominate a domain of their own; default 0.25. 0 = every core
-  /// path dominates (thesis wording). Measured: TOSCA michael0 has a point axis at one hand,
-  /// which cut the body into 4 sub-skeletons that michael1 (one axis) does not have.
+  /// path dominates (thesis wording). Why: a short stray axis (a point axis at one hand of a
+  /// human) would cut the body into sub-skeletons that another pose of the same shape does not have.
   double min_scoping_core_share = 0.25;
 };
 

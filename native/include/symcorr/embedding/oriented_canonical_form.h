@@ -31,11 +31,9 @@
 /// 6. Check forms: steps 2–5 again from the first 24, 28, 36 and 40 samples of the same sequence
 ///    (`check_samples`). `stable_canonical_chirality` keeps a triple's sign only when they agree.
 ///
-/// Measured (32 samples) on the ground-truth feature correspondences of the 18 TOSCA harness
-/// pairs, triples of orientation features with |normalized det| ≥ 0.05 on both shapes: the signs
-/// agree on 280 triples and disagree on 4 (the geodesic-centre handedness of session 2: 262 / 72,
-/// about half wrong on the human pairs). Volume ratios: TOSCA 0.89–0.98, SHREC humans 0.69–0.92,
-/// SHREC ants 0.23–0.96 (thin legs fold the embedding; 83→84 then agree 34 / disagree 25).
+/// Why: the signs of triples in these forms stay reliable where the geodesic-centre handedness
+/// (`OrientationMethod::GeodesicCentre`) is arbitrary, on shapes whose shortest paths wrap a tube (a
+/// human torso). An ant's thin legs can fold the embedding; its volume ratio then stays low.
 
 #include <Eigen/Core>
 #include <vector>
@@ -52,21 +50,14 @@ struct CanonicalFormOptions {
   double min_volume_ratio = 0.5; ///< |V_signed| / V_abs needed to decide the reflection; default 0.5
   /// The frame is decided only when its third axis is at most this eigen-direction index (0-based).
   /// Default 5. A body's thickness is a low-order direction (TOSCA quadrupeds: index 2, humans: 4);
-  /// SHREC ants 82 and 83 picked 8 and 7 (volume ratios 0.75 and 0.96) and their triples were coin
-  /// flips. Undecided, their pairs use the limbs' roots (`SearchOptions::orientation_roots_when_undecided`):
-  /// harness (4 copies) shrec-ant 0.79 → 0.89, every other category unchanged (octopus 121, index 6,
-  /// stays at 1.00), mean over the categories 0.922 → 0.932.
+  /// a later axis (an ant, whose thin legs fold the embedding) gives coin-flip triples, and an
+  /// undecided shape's pairs use the limbs' roots (`SearchOptions::orientation_roots_when_undecided`).
   int max_decided_axis = 5;
   /// Sample counts of the check forms built from the first samples of the same farthest-point
   /// sequence (`OrientedCanonicalForm::checks`, `stable_canonical_chirality`); empty = none.
   /// Default {24, 28, 36, 40}. A few samples more or less can move a form's third axis from the
-  /// body's thickness to the split of two limbs (SHREC human 3 and 4: 32 samples gave the arms'
-  /// axis, 40 the thickness), and the chirality of a triple then flips. Measured on the landmarks
-  /// of SHREC humans 1–4 (toes, heels, middle fingers, elbows, top of head; triples with
-  /// |chirality| ≥ 0.05 on both shapes, 6 shape pairs): 32 samples alone agree on 165 triples and
-  /// disagree on 48; 24 alone 149 / 49; 40 alone 163 / 0; stable over {24, 32, 40} 39 / 0.
-  /// Harness over all six pairs per SHREC category (4 copies): shrec-human 0.80 → 0.93 and the
-  /// same at 36 main samples (without checks 24 / 32 / 40 samples gave 0.79 / 0.80 / 0.97).
+  /// body's thickness to the split of two limbs (a human's arms), and the chirality of a triple
+  /// then flips; a triple keeps its sign only when the check forms agree.
   std::vector<int> check_samples = {24, 28, 36, 40};
 };
 

@@ -34,8 +34,8 @@ enum class OrientationMethod {
   /// Sign of det[y_a − o, y_b − o, y_c − o] in the oriented canonical form
   /// (`embedding/oriented_canonical_form.h`): default.
   CanonicalForm,
-  /// n·(g_a×g_b + g_b×g_c + g_c×g_a) at the triple's geodesic centre (session 2; unreliable where
-  /// the three shortest paths wrap a tube, see `orientation_centre_width`).
+  /// n·(g_a×g_b + g_b×g_c + g_c×g_a) at the triple's geodesic centre (unreliable where the three
+  /// shortest paths wrap a tube, see `orientation_centre_width`).
   GeodesicCentre
 };
 
@@ -60,31 +60,25 @@ struct PrepareOptions {
   int trunk_min_pairs = 2;
   /// Orientation test: handedness of a triple is averaged over its fuzzy geodesic centre, the
   /// surface where d_a + d_b + d_c exceeds its minimum by less than 4 w, weighted by
-  /// area·exp(−excess / w), w = this × sqrt(area); 0 = at the single vertex of the minimum (the
-  /// session-2 rule). Default 0.03. Why: when the three shortest paths can pass either side of a
-  /// tube (the front or the back of a torso), the minimum is a ring and the sign at its argmin
-  /// vertex is arbitrary. On the ground-truth correspondences of the TOSCA harness pairs the
-  /// single-vertex rule agreed on 262 confident triples and disagreed on 72 (all human pairs
-  /// about half wrong); the fuzzy centre (0.03) with `orientation_min_purity` 0.6: 161 / 2. Not the
-  /// default yet: the harness moves little (mean thesis strict over the categories, 4 copies,
-  /// 0.765 → 0.767: human-cross 0.56 → 0.63, tosca-intra 0.74 → 0.69), the TOSCA humans and the
-  /// generated humanoid lose every triple (all wrap a tube), and on the generated quadruped against
-  /// its left/right mirror image it lets one leg swap through that the single-vertex rule rejects.
+  /// area·exp(−excess / w), w = this × sqrt(area); 0 = at the single vertex of the minimum.
+  /// Default 0 (a width such as 0.03 turns the fuzzy centre on). Why: when the three shortest paths
+  /// can pass either side of a tube (the front or the back of a torso), the minimum is a ring and
+  /// the sign at its argmin vertex is arbitrary. Off by default because a human's triples all wrap
+  /// a tube, so the fuzzy centre leaves a human without any triple.
   double orientation_centre_width = 0.0;
   /// With a fuzzy centre: a triple whose centre holds both signs, |Σ⁺ − Σ⁻| < this × (Σ⁺ + Σ⁻)
   /// (area-weighted handedness of either sign), gets 0 (not used). Default 0.6.
   double orientation_min_purity = 0.6;
-  /// Handedness of the orientation test; default `CanonicalForm`. Measured on the ground-truth
-  /// feature correspondences of the 18 TOSCA harness pairs (confident triples agreeing /
-  /// disagreeing): canonical form 280 / 4, geodesic centre 262 / 72.
+  /// Handedness of the orientation test; default `CanonicalForm`, whose signs stay reliable where
+  /// the geodesic centre's are arbitrary (shortest paths that wrap a tube, a human torso).
   OrientationMethod orientation_method = OrientationMethod::CanonicalForm;
   CanonicalFormOptions canonical_form;  ///< options of the canonical form (32 samples)
   /// Canonical-form chirality below this |normalized det| counts as undecided (0); default 0.05.
   double orientation_min_chirality = 0.05;
   /// Canonical forms: one per mesh component with at least this × the largest component's area
   /// (`oriented_canonical_forms`); triples across components get no handedness. Default 0.1. A
-  /// value above 1 keeps only the largest component (the session-4 behaviour): the second of two
-  /// touching figures then had no handedness at all, and its left and right limbs could swap.
+  /// value above 1 keeps only the largest component: the second of two touching figures then has
+  /// no handedness at all, and its left and right limbs can swap.
   double orientation_component_share = 0.1;
   ProgressCallback progress;           ///< optional progress callback
 };

@@ -52,17 +52,13 @@ struct SymmetryOptions {
   int max_recursion = 3;               ///< depth of pairing below symmetric junction pairs; default 3
   /// Group similarity: a link joins a group only with two partners scoring at least the
   /// junction's best pair score minus this, or with three partners at all; 1 = every link with
-  /// two partners (before session 7). Default 0.15. Two legs alike at 0.99 and a tail like each of
-  /// them at 0.67–0.71 are a pair and a tail, not three mutually symmetric parts: at the hips and
-  /// shoulders of the generated quadruped the legs became groups of three with the tail or neck,
-  /// so it had no symmetry pair (voxel 0.03; one at 0.025 and 0.02). Now it gets both leg pairs
-  /// at all three voxel sizes, and the generated octopus keeps its group of 8 (one leg there is
-  /// alike the others at only 0.71–0.75, but with seven partners). Harness (4 copies): identical
-  /// rows at 0.15; 0.25 → mean 0.971 against 0.970 (shrec-ant 0.89, octopus recall 0.93).
+  /// two partners. Default 0.15. Two legs alike at 0.99 and a tail like each of them at 0.67–0.71
+  /// are a pair and a tail, not three mutually symmetric parts (a quadruped's hips and shoulders
+  /// would otherwise group its legs with the tail or neck and leave it without a leg pair); an
+  /// octopus's legs, each with seven partners, stay one group.
   double group_score_margin = 0.15;
   bool axes_avoid_paired_links = true;  ///< links of a junction's strongest symmetric pair never become axis links
-                                       ///< (an arm between the hand and the shoulders); default on since session 3
-                                       ///< (docs/engine.md §2: mean thesis strict over categories 0.807 → 0.861)
+                                       ///< (an arm between the hand and the shoulders); default on
 };
 
 /// A pair of mutually symmetric links at a junction.

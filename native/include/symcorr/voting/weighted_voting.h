@@ -30,15 +30,12 @@ struct VotingOptions {
   double min_length_ratio = 0.7;   ///< candidates shorter than this × the longest do not vote; default 0.7
   double icd_epsilon = 0.05;       ///< ε as a fraction of the median candidate ICD; default 0.05
   /// Scale of the distance-profile factor exp(−D̄ / scale) of a weighted vote (see the file
-  /// comment); 0 switches it off. Default 0.01. Measured (session 7, 4 translated copies, mean
-  /// thesis strict over the categories): off 0.944, 0.005 / 0.01 / 0.02 → 0.964 / 0.964 / 0.965
-  /// (tosca-intra 0.92 → 0.98, quadruped-cross 0.75 → 0.89); docs/engine.md §7.
+  /// comment: it tells a quadruped turned by 180° from the right answer); 0 switches it off.
+  /// Default 0.01; docs/engine.md §7.
   double profile_scale = 0.01;
-  /// Weight 1/(ICD + ε)^power. The thesis takes the reciprocal (power 1); default 1.5 (session
-  /// 7). Hundreds of leg permutations of an ant vote with ICDs only 10–30 % above the right
-  /// answer's, and power 1 lets their number win. Measured (4 translated copies, mean thesis
-  /// strict over the categories, ε_C 0.30): power 1 → 0.964 (shrec-ant 0.84, recall 0.78),
-  /// 1.5 → 0.968 (0.88, 0.82), 2 → 0.966 (tosca-intra 0.98 → 0.96), 3 → 0.952 (armadillo 0.88).
+  /// Weight 1/(ICD + ε)^power. The thesis takes the reciprocal (power 1); default 1.5. Hundreds of
+  /// leg permutations of an ant vote with ICDs only 10–30 % above the right answer's, and power 1
+  /// lets their number win.
   double icd_power = 1.5;
 };
 
