@@ -1026,7 +1026,7 @@ def main(argv=None):
                     help="pruning tolerances passed to symcorr.match (centricity, trunk_distance, path_length, "
                          "path_radius, rotation_distortion, ...)")
     ap.add_argument("--prepare-options", default="", metavar="NAME=X,...",
-                    help="preparation options passed to symcorr.prepare (orientation_centre_width, ...)")
+                    help="preparation options passed to symcorr.prepare (canonical_samples, trunk_min_pairs, ...)")
     ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
     ap.add_argument("--no-dense-map", action="store_true",
                     help="do not score the dense map of same-class pairs (index / dense ground truth)")

@@ -75,11 +75,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     const std::string key = py::str(k);
     const double x = v.cast<double>();
     if (!std::isfinite(x) || x < 0) throw InvalidInputError("prepare option '" + key + "' must be finite and >= 0");
-    if (key == "orientation_centre_width") o.orientation_centre_width = x;
-    else if (key == "orientation_min_purity") o.orientation_min_purity = x;
-    else if (key == "orientation_geodesic_centre") o.orientation_method = x != 0 ? OrientationMethod::GeodesicCentre
-                                                                                 : OrientationMethod::CanonicalForm;
-    else if (key == "canonical_samples") o.canonical_form.samples = static_cast<int>(x);
+    if (key == "canonical_samples") o.canonical_form.samples = static_cast<int>(x);
     else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
     else if (key == "canonical_candidate_axes") o.canonical_form.candidate_axes = static_cast<int>(x);
     else if (key == "canonical_max_decided_axis") o.canonical_form.max_decided_axis = static_cast<int>(x);

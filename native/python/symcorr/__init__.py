@@ -50,7 +50,7 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     ``mesh`` is a ``(vertices, faces)`` pair of arrays or a file path. Prepare with the
     same ``mode`` you match with: electors mode skips symmetry and diagnosis.
     ``progress(stage, fraction)`` is called as the stages advance (skeleton stages, then "prepare").
-    ``options`` overrides numeric preparation options by name: orientation_centre_width,
+    ``options`` overrides numeric preparation options by name: canonical_samples,
     min_scoping_core_share, unity_length_tolerance, trunk_by_paired, ic_sigma_ratio, ...
     (see PrepareOptions in pipeline/prepare_shape.h; an unknown name is refused).
     """

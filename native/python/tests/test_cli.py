@@ -25,7 +25,9 @@ def test_bad_option_is_usage_error(cli, tmp_path):
     assert run(cli, "skeleton").returncode == 1
     assert run(cli, "skeleton", "a.off", "--target-vertices", "abc").returncode == 1
     assert run(cli, "skeleton", "a.off", "--bogus").returncode == 1
-    r = run(cli, "skeleton", "a.off", "--tip-stub", "-1")
+    r = run(cli, "skeleton", "a.off", "--target-vertices", "-1")
+    assert r.returncode == 1 and "--target-vertices" in r.stderr
+    r = run(cli, "skeleton", "a.off", "--tip-stub", "1.5")  # removed in session 11: refused
     assert r.returncode == 1 and "--tip-stub" in r.stderr
 
 

@@ -77,11 +77,11 @@ def test_explain_walks_a_given_correspondence(symcorr, demo):
 def test_prepare_options_are_applied_and_checked(symcorr, demo):
     V, F = symcorr.read_mesh(str(demo / "humanoid.obj"))
     A = symcorr.prepare((V, F))
-    B = symcorr.prepare((V, F), options={"orientation_centre_width": 0.02, "min_scoping_core_share": 0.0})
+    B = symcorr.prepare((V, F), options={"canonical_samples": 36, "min_scoping_core_share": 0.0})
     assert B.n_features == A.n_features
     assert symcorr.match(B, B)["match_pairs"].shape[0] == B.n_features
     with pytest.raises(symcorr.Error):
-        symcorr.prepare((V, F), options={"orientation_centre_width": -1.0})
+        symcorr.prepare((V, F), options={"canonical_samples": -1.0})
     with pytest.raises(symcorr.Error):
         symcorr.prepare((V, F), options={"no_such_option": 1.0})
 

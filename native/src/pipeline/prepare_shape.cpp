@@ -313,28 +313,19 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
       S.messages.push_back("surface orientation is inconsistent (" + std::to_string(int(100 * inconsistent)) +
                            "% of edges): orientation test disabled for this shape");
     if (S.orientation_flipped) S.messages.push_back("mesh faces point inwards: orientation flipped");
-    const Eigen::MatrixX3d normals = heat.face_normals();
-    const Eigen::VectorXd areas = face_areas(mesh);
-    // Handedness of triples of END features, evaluated at the triple's geodesic centre
-    // x* = argmin_x d_a(x) + d_b(x) + d_c(x) (averaged over a fuzzy centre around it,
-    // `orientation_centre_width`): an intrinsic point where the three distance
-    // gradients spread out. h = n·(g_a×g_b + g_b×g_c + g_c×g_a), with g the unit gradients
-    // at x*. Junction surface vertices are not corresponding points (front or back of the
-    // torso), so triples with a junction are left at 0 (not used by the test).
-    std::vector<std::vector<int>> faces_at(mesh.n_vertices());
-    for (int fi = 0; fi < mesh.n_faces(); ++fi)
-      for (int k = 0; k < 3; ++k) faces_at[mesh.F(fi, k)].push_back(fi);
+    // Handedness of triples of END features in the oriented canonical form. Junction surface
+    // vertices are not corresponding points (front or back of the torso), so triples with a
+    // junction are left at 0 (not used by the test).
     std::vector<int> ends;
     for (int f = 0; f < F; ++f)
       if (S.features[f].kind == NodeKind::End) ends.push_back(f);
     S.orientation_node.assign(F, false);
     for (int f : ends) S.orientation_node[f] = true;
-    const bool canonical = opt.orientation_method == OrientationMethod::CanonicalForm;
     // One canonical form per large enough mesh component; a triple has a handedness only when its
     // three points lie in one decided form.
     std::vector<OrientedCanonicalForm> forms;
     std::vector<int> form_of(mesh.n_vertices(), -1);
-    if (canonical && S.oriented) {
+    if (S.oriented) {
       std::vector<int> points;
       for (int f : ends) points.push_back(S.features[f].surface_vertex);
       forms = oriented_canonical_forms(mesh, heat, opt.canonical_form, opt.orientation_component_share, points);
@@ -348,21 +339,10 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
                                std::to_string(forms[k].volume_ratio).substr(0, 4) + ")");
       }
     }
-    std::vector<Eigen::MatrixX3d> grads(F);
-    if (!canonical)
-      for (int f : ends) grads[f] = heat.face_gradients(D.col(f));
-    auto unit_at = [&](const Eigen::MatrixX3d& g, int v) {
-      Eigen::Vector3d s = Eigen::Vector3d::Zero();
-      for (int fi : faces_at[v]) s += areas[fi] * g.row(fi).transpose();
-      if (!s.allFinite() || s.norm() <= 0) return Eigen::Vector3d(Eigen::Vector3d::Zero());
-      return Eigen::Vector3d(s.normalized());
-    };
-    const double centre_width = opt.orientation_centre_width * std::sqrt(std::max(0.0, areas.sum()));
-    const Eigen::VectorXd vertex_area = vertex_areas(mesh);
     // Roots of the end features' limbs, for `root_handedness` (see PreparedShape).
     std::vector<Eigen::Vector3d> root(F, Eigen::Vector3d::Constant(kNaN));
     Eigen::Vector3d root_origin = Eigen::Vector3d::Zero();
-    S.canonical_form_decided = canonical && !forms.empty();
+    S.canonical_form_decided = !forms.empty();
     for (const auto& form : forms) S.canonical_form_decided = S.canonical_form_decided && form.decided;
     {
       int count = 0;
@@ -419,55 +399,16 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
         for (size_t k = j + 1; k < ends.size(); ++k) {
           const int fa = ends[i], fb = ends[j], fc = ends[k];
           put_triple_in(S.root_handedness, fa, fb, fc, thresholded(root_chirality(fa, fb, fc)));
-          if (canonical) {
-            // Chirality in the oriented canonical form; below the threshold or not the same in the
-            // check forms: 0 (not used), else scaled so that it passes the search's confidence check.
-            const int va = S.features[fa].surface_vertex, vb = S.features[fb].surface_vertex,
-                      vc = S.features[fc].surface_vertex;
-            const int k = form_of[va];
-            double h = k >= 0 && form_of[vb] == k && form_of[vc] == k && forms[k].decided
-                           ? stable_canonical_chirality(forms[k], va, vb, vc)
-                           : 0.0;
-            h = thresholded(h);
-            if (S.orientation_flipped) h = -h;
-            put_triple(fa, fb, fc, h);
-            continue;
-          }
-          Eigen::Index x0 = 0;
-          const Eigen::VectorXd sum = D.col(fa) + D.col(fb) + D.col(fc);
-          if (!sum.allFinite()) continue;  // a point in another component
-          const double smin = sum.minCoeff(&x0);
-          // h at one vertex; the estimate is its average over the fuzzy centre, the vertices whose
-          // excess sum − min is below 4 widths, weighted by area·exp(−excess / width): a single
-          // vertex at a saddle (a crotch between the legs) has unstable gradients.
-          auto h_at = [&](int x) {
-            Eigen::Vector3d n = Eigen::Vector3d::Zero();
-            for (int fi : faces_at[x]) n += areas[fi] * normals.row(fi).transpose();
-            if (n.norm() <= 0) return 0.0;
-            n.normalize();
-            if (S.orientation_flipped) n = -n;
-            const Eigen::Vector3d ga = unit_at(grads[fa], x), gb = unit_at(grads[fb], x), gc = unit_at(grads[fc], x);
-            const double v = n.dot(ga.cross(gb) + gb.cross(gc) + gc.cross(ga));
-            return std::isfinite(v) ? v : 0.0;
-          };
-          double h = 0.0;
-          if (centre_width > 0) {
-            double wsum = 0.0, pos = 0.0, neg = 0.0;
-            for (int x = 0; x < mesh.n_vertices(); ++x) {
-              const double excess = sum[x] - smin;
-              if (!(excess < 4.0 * centre_width) || vertex_area[x] <= 0) continue;
-              const double w = vertex_area[x] * std::exp(-excess / centre_width);
-              const double hx = h_at(x);
-              (hx > 0 ? pos : neg) += w * std::abs(hx);
-              wsum += w;
-            }
-            h = wsum > 0 ? (pos - neg) / wsum : 0.0;
-            // Both signs in the centre: the shortest paths may pass either side of a tube (front or
-            // back of a torso), where the handedness flips; such a triple says nothing.
-            if (std::abs(pos - neg) < opt.orientation_min_purity * (pos + neg)) h = 0.0;
-          } else {
-            h = h_at(static_cast<int>(x0));
-          }
+          // Chirality in the oriented canonical form; below the threshold or not the same in the
+          // check forms: 0 (not used), else scaled so that it passes the search's confidence check.
+          const int va = S.features[fa].surface_vertex, vb = S.features[fb].surface_vertex,
+                    vc = S.features[fc].surface_vertex;
+          const int form = form_of[va];
+          double h = form >= 0 && form_of[vb] == form && form_of[vc] == form && forms[form].decided
+                         ? stable_canonical_chirality(forms[form], va, vb, vc)
+                         : 0.0;
+          h = thresholded(h);
+          if (S.orientation_flipped) h = -h;
           put_triple(fa, fb, fc, h);
         }
   }

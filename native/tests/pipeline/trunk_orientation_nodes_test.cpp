@@ -138,14 +138,9 @@ Signs compare_handedness(const PreparedShape &P, const PreparedShape &Q,
 
 TEST(OrientationHandednessTest,
      mirror_image_flips_every_confident_triple_and_a_move_keeps_them) {
-  // The fuzzy centre. (The single-vertex rule, width 0, fails this: 2 confident triples keep
-  // their sign on the exact mirror image, because the argmin vertex moves with the skeleton.)
-  // The default canonical form and the geodesic centre with a fuzzy centre.
-  for (const OrientationMethod method : {OrientationMethod::CanonicalForm, OrientationMethod::GeodesicCentre}) {
-    const double width = 0.03;
-    PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
-    o.orientation_method = method;
-    o.orientation_centre_width = width;
+  // Handedness in the oriented canonical form.
+  {
+    const PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
     const TriangleMesh m = make_quadruped();
     const PreparedShape P = prepare_shape(m, o);
     TriangleMesh mirror =
@@ -171,30 +166,9 @@ TEST(OrientationHandednessTest,
     // The quadruped's legs, head and tail give confident triples (not all
     // ambiguous).
     EXPECT_GE(mirrored.nonzero, 4) << "compared " << mirrored.compared;
-    EXPECT_EQ(mirrored.same, 0) << "method " << static_cast<int>(method);
+    EXPECT_EQ(mirrored.same, 0);
     EXPECT_GE(translated.nonzero, 4) << "compared " << translated.compared;
     EXPECT_EQ(translated.opposite, 0);
   }
 }
 
-TEST(OrientationHandednessTest,
-     fuzzy_centre_silences_triples_whose_paths_wrap_a_tube) {
-  // On the humanoid every end triple's shortest paths meet on a tube (torso,
-  // pelvis): the minimum of d_a + d_b + d_c is nearly a ring, so both signs lie
-  // in the fuzzy centre. The single-vertex rule (width 0) gives every triple a
-  // confident sign anyway.
-  PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
-  o.orientation_method = OrientationMethod::GeodesicCentre;
-  o.orientation_centre_width = 0.03;
-  const PreparedShape fuzzy = prepare_shape(make_humanoid(), o);
-  o.orientation_centre_width = 0.0;
-  const PreparedShape single = prepare_shape(make_humanoid(), o);
-  std::vector<int> id(fuzzy.n_features());
-  for (int f = 0; f < fuzzy.n_features(); ++f)
-    id[f] = f;
-  const Signs sf = compare_handedness(fuzzy, fuzzy, id),
-              ss = compare_handedness(single, single, id);
-  ASSERT_GE(ss.compared, 10);
-  EXPECT_EQ(ss.nonzero, ss.compared);
-  EXPECT_LT(sf.nonzero, ss.nonzero);
-}

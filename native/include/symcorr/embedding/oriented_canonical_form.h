@@ -31,8 +31,8 @@
 /// 6. Check forms: steps 2–5 again from the first 24, 28, 36 and 40 samples of the same sequence
 ///    (`check_samples`). `stable_canonical_chirality` keeps a triple's sign only when they agree.
 ///
-/// Why: the signs of triples in these forms stay reliable where the geodesic-centre handedness
-/// (`OrientationMethod::GeodesicCentre`) is arbitrary, on shapes whose shortest paths wrap a tube (a
+/// Why: the signs of triples in these forms stay reliable where a handedness taken on the surface
+/// (at a triple's geodesic centre) is arbitrary, on shapes whose shortest paths wrap a tube (a
 /// human torso). An ant's thin legs can fold the embedding; its volume ratio then stays low.
 
 #include <Eigen/Core>

@@ -29,16 +29,6 @@
 
 namespace symcorr {
 
-/// How the orientation test's handedness of feature triples is computed.
-enum class OrientationMethod {
-  /// Sign of det[y_a − o, y_b − o, y_c − o] in the oriented canonical form
-  /// (`embedding/oriented_canonical_form.h`): default.
-  CanonicalForm,
-  /// n·(g_a×g_b + g_b×g_c + g_c×g_a) at the triple's geodesic centre (unreliable where the three
-  /// shortest paths wrap a tube, see `orientation_centre_width`).
-  GeodesicCentre
-};
-
 /// Options of `prepare_shape`.
 struct PrepareOptions {
   SkeletonOptions skeleton;            ///< used when no skeleton is given
@@ -58,20 +48,6 @@ struct PrepareOptions {
   /// the largest of all is used. One pair is one limb's length, and a short limb then puts every other
   /// feature near 2 (SHREC ant 83 copy 1, whose symmetry found one pair). Default 2.
   int trunk_min_pairs = 2;
-  /// Orientation test: handedness of a triple is averaged over its fuzzy geodesic centre, the
-  /// surface where d_a + d_b + d_c exceeds its minimum by less than 4 w, weighted by
-  /// area·exp(−excess / w), w = this × sqrt(area); 0 = at the single vertex of the minimum.
-  /// Default 0 (a width such as 0.03 turns the fuzzy centre on). Why: when the three shortest paths
-  /// can pass either side of a tube (the front or the back of a torso), the minimum is a ring and
-  /// the sign at its argmin vertex is arbitrary. Off by default because a human's triples all wrap
-  /// a tube, so the fuzzy centre leaves a human without any triple.
-  double orientation_centre_width = 0.0;
-  /// With a fuzzy centre: a triple whose centre holds both signs, |Σ⁺ − Σ⁻| < this × (Σ⁺ + Σ⁻)
-  /// (area-weighted handedness of either sign), gets 0 (not used). Default 0.6.
-  double orientation_min_purity = 0.6;
-  /// Handedness of the orientation test; default `CanonicalForm`, whose signs stay reliable where
-  /// the geodesic centre's are arbitrary (shortest paths that wrap a tube, a human torso).
-  OrientationMethod orientation_method = OrientationMethod::CanonicalForm;
   CanonicalFormOptions canonical_form;  ///< options of the canonical form (32 samples)
   /// Canonical-form chirality below this |normalized det| counts as undecided (0); default 0.05.
   double orientation_min_chirality = 0.05;
