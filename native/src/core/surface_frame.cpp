@@ -17,16 +17,18 @@ Eigen::MatrixXd SurfaceFrame::to_world(const Eigen::MatrixXd& L) const {
 
 SurfaceFrame surface_frame(const TriangleMesh& mesh) {
   SurfaceFrame frame;
+  // Faces with a non-finite or zero area do not count.
+  Eigen::VectorXd face_area = face_areas(mesh);
+  auto corner = [&](int f, int k) -> Eigen::Vector3d { return mesh.V.row(mesh.F(f, k)).transpose(); };
   double area = 0.0;
   Eigen::Vector3d first = Eigen::Vector3d::Zero();
-  std::vector<double> face_area(mesh.n_faces(), 0.0);
   for (int f = 0; f < mesh.n_faces(); ++f) {
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)), b = mesh.V.row(mesh.F(f, 1)), c = mesh.V.row(mesh.F(f, 2));
-    const double A = 0.5 * (b - a).cross(c - a).norm();
-    if (!std::isfinite(A) || !(A > 0.0)) continue;
-    face_area[f] = A;
-    area += A;
-    first += A * (a + b + c) / 3.0;
+    if (!std::isfinite(face_area[f]) || !(face_area[f] > 0.0)) {
+      face_area[f] = 0.0;
+      continue;
+    }
+    area += face_area[f];
+    first += face_area[f] * (corner(f, 0) + corner(f, 1) + corner(f, 2)) / 3.0;
   }
   if (!(area > 0.0)) {
     if (mesh.V.rows() > 0) frame.origin = mesh.V.colwise().mean();
@@ -38,8 +40,7 @@ SurfaceFrame surface_frame(const TriangleMesh& mesh) {
   Eigen::Matrix3d C = Eigen::Matrix3d::Zero();
   for (int f = 0; f < mesh.n_faces(); ++f) {
     if (face_area[f] <= 0.0) continue;
-    const Eigen::Vector3d a = mesh.V.row(mesh.F(f, 0)).transpose() - o, b = mesh.V.row(mesh.F(f, 1)).transpose() - o,
-                          c = mesh.V.row(mesh.F(f, 2)).transpose() - o;
+    const Eigen::Vector3d a = corner(f, 0) - o, b = corner(f, 1) - o, c = corner(f, 2) - o;
     const Eigen::Vector3d s = a + b + c;
     C += face_area[f] / 12.0 * (a * a.transpose() + b * b.transpose() + c * c.transpose() + s * s.transpose());
   }
@@ -54,8 +55,7 @@ SurfaceFrame surface_frame(const TriangleMesh& mesh) {
   Eigen::Vector3d third = Eigen::Vector3d::Zero();
   for (int f = 0; f < mesh.n_faces(); ++f) {
     if (face_area[f] <= 0.0) continue;
-    const Eigen::Vector3d g = (mesh.V.row(mesh.F(f, 0)) + mesh.V.row(mesh.F(f, 1)) + mesh.V.row(mesh.F(f, 2)))
-                                  .transpose() / 3.0 - o;
+    const Eigen::Vector3d g = (corner(f, 0) + corner(f, 1) + corner(f, 2)) / 3.0 - o;
     for (int k = 0; k < 3; ++k) third[k] += face_area[f] * std::pow(g.dot(R.col(k)), 3);
   }
   // An axis whose third moment vanishes (a mirror-symmetric surface) has no sign of its own. The
