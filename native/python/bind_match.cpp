@@ -89,6 +89,8 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "axis_threshold") o.symmetry.axis_threshold = x;
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
+    else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
+    else if (key == "trunk_min_pairs") o.trunk_min_pairs = static_cast<int>(x);
     else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
     else if (key == "profile_bins") o.profile.bins = static_cast<int>(x);
     else if (key == "profile_range") o.profile.range = x;

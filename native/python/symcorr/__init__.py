@@ -51,7 +51,7 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     same ``mode`` you match with: electors mode skips symmetry and diagnosis.
     ``progress(stage, fraction)`` is called as the stages advance (skeleton stages, then "prepare").
     ``options`` overrides numeric preparation options by name: canonical_samples,
-    min_scoping_core_share, unity_length_tolerance, ic_sigma_ratio, ...
+    min_scoping_core_share, unity_length_tolerance, trunk_by_paired, ic_sigma_ratio, ...
     (see PrepareOptions in pipeline/prepare_shape.h; an unknown name is refused).
     """
     if isinstance(mesh, str):

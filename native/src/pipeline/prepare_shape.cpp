@@ -192,13 +192,24 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     cent[i] = c ? s / c : 0.0;
     part_max[S.structure.part[i]] = std::max(part_max[S.structure.part[i]], cent[i]);
   }
-  // Trunk distance normalized by the maximum within the same dominating core path (eq. 3.2).
-  std::vector<double> td_max(S.structure.core_paths.size(), 0.0);
+  // Trunk distance normalized by the maximum within the same dominating core path; with
+  // `trunk_by_paired` the maximum over the features that have a symmetric partner (the paired
+  // limbs both shapes share), so that one long unpaired branch (a tail) does not rescale the rest.
+  std::vector<double> td_max(S.structure.core_paths.size(), 0.0), td_paired(S.structure.core_paths.size(), 0.0);
+  std::vector<int> paired_count(S.structure.core_paths.size(), 0);
   for (int i = 0; i < N; ++i)
     if (S.structure.core_of[i] >= 0 && std::isfinite(S.structure.trunk_distance[i])) {
       const int c = S.structure.core_of[i];
       td_max[c] = std::max(td_max[c], S.structure.trunk_distance[i]);
+      if (S.feature_of_node[i] >= 0 && S.symmetry.partner_of(i) >= 0) {
+        td_paired[c] = std::max(td_paired[c], S.structure.trunk_distance[i]);
+        ++paired_count[c];
+      }
     }
+  // Paired features count twice (both members of a pair).
+  if (opt.trunk_by_paired)
+    for (size_t c = 0; c < td_max.size(); ++c)
+      if (td_paired[c] > 0 && paired_count[c] >= 2 * opt.trunk_min_pairs) td_max[c] = td_paired[c];
   // Share of the skeleton's length that lies on core paths (the trunk test compares trunk
   // distances only between shapes whose cores are comparable).
   {

@@ -31,19 +31,43 @@ double max_paired_trunk(const PreparedShape &S) {
 
 } // namespace
 
-TEST(TrunkNormalizationTest, trunk_distances_are_scaled_by_the_largest_of_their_core_path) {
-  // Eq. 3.2: a feature's trunk distance over the largest of its core path, so the long tail of the
-  // quadruped is at 1 and every paired limb below it.
-  const PreparedShape S = prepare_shape(long_tailed_quadruped(), MatchOptions::for_mode(MatchMode::Thesis).prepare);
-  ASSERT_GT(max_paired_trunk(S), 0.0) << "no symmetric pair with a trunk distance";
-  double top = 0;
+TEST(TrunkNormalizationTest, paired_limbs_set_the_scale_not_a_long_tail) {
+  PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
+  const PreparedShape S = prepare_shape(long_tailed_quadruped(), o);
+  ASSERT_GT(max_paired_trunk(S), 0.0)
+      << "no symmetric pair with a trunk distance";
+  EXPECT_NEAR(max_paired_trunk(S), 1.0, 1e-9);
+  double unpaired_max = 0;
   for (int f = 0; f < S.n_features(); ++f)
-    if (std::isfinite(S.trunk[f])) {
-      EXPECT_LE(S.trunk[f], 1.0 + 1e-9);
-      top = std::max(top, S.trunk[f]);
-    }
-  EXPECT_NEAR(top, 1.0, 1e-9);
-  EXPECT_LT(max_paired_trunk(S), 0.9);  // the tail reaches beyond the legs
+    if (S.partner[f] < 0 && std::isfinite(S.trunk[f]))
+      unpaired_max = std::max(unpaired_max, S.trunk[f]);
+  EXPECT_GT(unpaired_max, 1.0); // the tail reaches beyond the legs
+
+  o.trunk_by_paired = false; // thesis eq. 3.2: the tail is the maximum
+  const PreparedShape T = prepare_shape(long_tailed_quadruped(), o);
+  for (int f = 0; f < T.n_features(); ++f)
+    if (std::isfinite(T.trunk[f]))
+      EXPECT_LE(T.trunk[f], 1.0 + 1e-9);
+  EXPECT_LT(max_paired_trunk(T), 0.9);
+}
+
+TEST(TrunkNormalizationTest, too_few_pairs_fall_back_to_the_largest_of_all) {
+  PrepareOptions o = MatchOptions::for_mode(MatchMode::Thesis).prepare;
+  const PreparedShape S = prepare_shape(long_tailed_quadruped(), o);
+  ASSERT_GT(max_paired_trunk(S), 0.0);
+  // More pairs required than the quadruped has: every core path falls back to the thesis's
+  // normalization, exactly as with trunk_by_paired off.
+  o.trunk_min_pairs = 10;
+  const PreparedShape few = prepare_shape(long_tailed_quadruped(), o);
+  o.trunk_min_pairs = 2;
+  o.trunk_by_paired = false;
+  const PreparedShape thesis = prepare_shape(long_tailed_quadruped(), o);
+  ASSERT_EQ(few.trunk.size(), thesis.trunk.size());
+  for (size_t f = 0; f < few.trunk.size(); ++f) {
+    if (std::isfinite(thesis.trunk[f])) EXPECT_DOUBLE_EQ(few.trunk[f], thesis.trunk[f]);
+    else EXPECT_FALSE(std::isfinite(few.trunk[f]));
+  }
+  EXPECT_LT(max_paired_trunk(few), 0.9);  // the tail sets the scale again
 }
 
 TEST(TrunkNormalizationTest, orientation_nodes_are_the_ends) {

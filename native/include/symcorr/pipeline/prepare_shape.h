@@ -39,6 +39,15 @@ struct PrepareOptions {
   SkeletonEmbeddingOptions embedding;  ///< MDS options (the thesis uses 20 SMACOF iterations; default 100)
   ICOptions ic;                        ///< fuzzy-geodesic table options
   DistanceProfileOptions profile;      ///< sampling of the features' geodesic distance profiles
+  /// Trunk distance (eq. 3.2) normalization: true (default) divides by the largest trunk distance
+  /// among the features of the same core path that have a symmetric partner (the paired limbs,
+  /// which both shapes share), falling back to the largest of all when none has a partner; false
+  /// divides by the largest of all (thesis), which one long unpaired branch (a tail) dominates.
+  bool trunk_by_paired = true;
+  /// ... only when the core path dominates at least this many symmetric pairs of features; with fewer
+  /// the largest of all is used. One pair is one limb's length, and a short limb then puts every other
+  /// feature near 2 (SHREC ant 83 copy 1, whose symmetry found one pair). Default 2.
+  int trunk_min_pairs = 2;
   CanonicalFormOptions canonical_form;  ///< options of the canonical form (32 samples)
   /// Canonical-form chirality below this |normalized det| counts as undecided (0); default 0.05.
   double orientation_min_chirality = 0.05;
