@@ -189,6 +189,36 @@ def render(path, resolution):
     bpy.ops.render.render(write_still=True)
 
 
+def _output_problem(paths):
+    """Why one of the output ``paths`` (None entries skipped) cannot be written, or None."""
+    for path in paths:
+        if not path:
+            continue
+        if os.path.isdir(path):
+            return f"output {path} is a directory"
+        folder = os.path.dirname(os.path.abspath(path))
+        if not os.path.isdir(folder):
+            return f"output folder {folder} does not exist (for {path})"
+        if not os.access(folder, os.W_OK):
+            return f"output folder {folder} is not writable (for {path})"
+    return None
+
+
+def _write_atomically(path, text):
+    """Write ``text`` to ``path`` through a temporary file in the same folder: a failure never
+    leaves a half-written file nor clobbers an earlier one."""
+    tmp = f"{path}.part-{os.getpid()}"
+    try:
+        with open(tmp, "w") as f:
+            f.write(text)
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    finally:
+        if os.path.exists(tmp):
+            os.remove(tmp)
+
+
 def run_match(args):
     import bpy
 
@@ -198,10 +228,15 @@ def run_match(args):
     links, native, skeleton_object = _sub("links"), _sub("native"), _sub("skeleton_object")
 
     sc = native.load()
-    for path in (args.source, args.target):
-        if not os.path.isfile(path):
-            print(f"symcorr-blender: error: no such file: {path}", file=sys.stderr)
+    for path in (args.source, args.target, args.source_skeleton, args.target_skeleton):
+        if path and not os.path.isfile(path):
+            what = "a directory, not a file" if os.path.isdir(path) else "no such file"
+            print(f"symcorr-blender: error: {what}: {path}", file=sys.stderr)
             return BAD_INPUT
+    problem = _output_problem([args.json, args.out, args.render])
+    if problem:  # checked before the work, not after it
+        print(f"symcorr-blender: error: {problem}", file=sys.stderr)
+        return BAD_INPUT
     t0 = time.monotonic()
     bpy.ops.wm.read_homefile(use_empty=True)
     try:
@@ -240,8 +275,7 @@ def run_match(args):
     print(f"[symcorr] {settings.last_message}")
     result = links.stored_result(src, tgt)
     if args.json:
-        with open(args.json, "w") as f:
-            f.write(src["symcorr_match"])
+        _write_atomically(args.json, src["symcorr_match"])
         print(f"[symcorr] wrote {args.json}")
     if args.out:
         bpy.ops.wm.save_as_mainfile(filepath=os.path.abspath(args.out))
@@ -257,7 +291,11 @@ def run_batch(args):
     """One source against many targets; the source's skeleton is extracted once and reused."""
     import argparse as _argparse
 
-    os.makedirs(args.out_dir, exist_ok=True)
+    try:
+        os.makedirs(args.out_dir, exist_ok=True)
+    except OSError as exc:
+        print(f"symcorr-blender: error: cannot create --out-dir {args.out_dir}: {exc.strerror}", file=sys.stderr)
+        return BAD_INPUT
     stem = os.path.splitext(os.path.basename(args.source))[0]
     skeleton_json = os.path.join(args.out_dir, f"{stem}.skeleton.json")
     rows, failures = [], 0

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "cli_common.h"
+#include "symcorr/io/atomic_file.h"
 #include "symcorr/io/match_json.h"
 #include "symcorr/io/read_mesh.h"
 #include "symcorr/io/skeleton_json.h"
@@ -79,6 +80,25 @@ int cmd_match(int argc, char** argv) {
     const bool verbose = args.has("-v") || args.has("--verbose");
     if (verbose)
       opt.prepare.progress = opt.progress = stderr_progress();
+    // Arguments and output paths are checked before any work (a bad one must not cost a match).
+    std::vector<std::pair<int, int>> check_pairs;
+    if (args.has("--check-pairs")) {
+      std::string list = args.get("--check-pairs") + ",";
+      for (size_t pos = 0, next; (next = list.find(',', pos)) != std::string::npos; pos = next + 1) {
+        const std::string item = list.substr(pos, next - pos);
+        if (item.empty()) continue;
+        const size_t colon = item.find(':');
+        if (colon == std::string::npos) throw UsageError("--check-pairs expects S:T items, got '" + item + "'");
+        try {
+          check_pairs.push_back({std::stoi(item.substr(0, colon)), std::stoi(item.substr(colon + 1))});
+        } catch (const std::exception&) {
+          throw UsageError("--check-pairs: '" + item + "' is not S:T with integer feature ids");
+        }
+      }
+      if (check_pairs.empty()) throw UsageError("--check-pairs: no S:T pair given");
+    }
+    const std::string out = args.get("--output", args.get("-o", "match.json"));
+    check_output_path(out);
     const std::string src = args.positional()[0], tgt = args.positional()[1];
     StageTimings read_t;
     ScopedStageTimer t_read(read_t, "read");
@@ -93,7 +113,6 @@ int cmd_match(int argc, char** argv) {
     StageTimings all = read_t;
     all.merge(r.timings);
     r.timings = all;
-    const std::string out = args.get("--output", args.get("-o", "match.json"));
     write_match_json(out, match_to_json(P, Q, r, src, tgt, mode_name));
     std::cout << src << " -> " << tgt << ": " << r.matches.size() << " matches (" << mode_name << ") -> " << out
               << (r.reason.empty() ? "" : "  [" + r.reason + "]") << "\n";
@@ -117,20 +136,8 @@ int cmd_match(int argc, char** argv) {
       for (const auto& m : r.messages) std::cout << "note: " << m << "\n";
       std::cout << "timings:\n" << format_timings(r.timings);
     }
-    if (args.has("--check-pairs")) {
-      std::vector<std::pair<int, int>> pairs;
-      std::string list = args.get("--check-pairs") + ",";
-      for (size_t pos = 0, next; (next = list.find(',', pos)) != std::string::npos; pos = next + 1) {
-        const std::string item = list.substr(pos, next - pos);
-        if (item.empty()) continue;
-        const size_t colon = item.find(':');
-        if (colon == std::string::npos) throw UsageError("--check-pairs expects S:T items, got '" + item + "'");
-        try {
-          pairs.push_back({std::stoi(item.substr(0, colon)), std::stoi(item.substr(colon + 1))});
-        } catch (const std::exception&) {
-          throw UsageError("--check-pairs: '" + item + "' is not S:T with integer feature ids");
-        }
-      }
+    if (!check_pairs.empty()) {
+      const auto& pairs = check_pairs;
       SearchOptions so = opt.search;
       so.mode = opt.mode;
       const auto verdicts = explain_correspondence(P, Q, pairs, so);

@@ -4,6 +4,7 @@
 
 #include "cli_common.h"
 #include "symcorr/io/read_mesh.h"
+#include "symcorr/io/atomic_file.h"
 #include "symcorr/io/skeleton_json.h"
 #include "symcorr/skeleton/extract_skeleton.h"
 
@@ -55,6 +56,8 @@ int cmd_skeleton(int argc, char** argv) {
     const bool verbose = args.has("-v") || args.has("--verbose");
     const std::string mesh_path = args.positional()[0];
     const std::string out = args.get("--output", args.get("-o", default_output(mesh_path)));
+    check_output_path(out);  // before the work, not after it
+    if (args.has("--obj")) check_output_path(args.get("--obj"));
 
     SkeletonOptions opt;
     const std::string proxy = args.get("--proxy", "auto");

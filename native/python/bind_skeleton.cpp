@@ -84,11 +84,12 @@ void bind_skeleton(py::module_& m) {
         return "<symcorr.Skeleton " + std::to_string(s.n_nodes()) + " nodes, " + std::to_string(s.n_edges()) + " edges>";
       });
 
-  m.def("read_skeleton", [](const std::string& p) { return read_skeleton_json(p); }, py::arg("path"));
-  m.def("write_skeleton", [](const std::string& p, const Skeleton& s, const std::string& mesh) {
-        write_skeleton_json(p, s, {mesh, {}});
+  m.def("read_skeleton", [](const py::object& p) { return read_skeleton_json(path_from(p)); }, py::arg("path"));
+  m.def("write_skeleton", [](const py::object& p, const Skeleton& s, const std::string& mesh) {
+        write_skeleton_json(path_from(p), s, {mesh, {}});
       }, py::arg("path"), py::arg("skeleton"), py::arg("mesh") = "");
-  m.def("write_skeleton_obj", &write_skeleton_obj, py::arg("path"), py::arg("skeleton"));
+  m.def("write_skeleton_obj", [](const py::object& p, const Skeleton& s) { write_skeleton_obj(path_from(p), s); },
+        py::arg("path"), py::arg("skeleton"));
 
   m.def(
       "extract_skeleton",

@@ -17,6 +17,10 @@ namespace py = pybind11;
 /// raising ValueError (InvalidInputError) on wrong shapes.
 TriangleMesh mesh_from_arrays(const py::object& vertices, const py::object& faces);
 
+/// A file path given as `str` or any `os.PathLike` (`pathlib.Path`); anything else is a
+/// `TypeError` that names the argument.
+std::string path_from(const py::object& path, const char* argument = "path");
+
 void bind_core(py::module_& m);
 void bind_io(py::module_& m);
 void bind_skeleton(py::module_& m);

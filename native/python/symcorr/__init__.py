@@ -6,6 +6,7 @@ on bad input (``InvalidInputError`` is also a ``ValueError``, ``IOError`` an
 ``OSError``) and never crashes the interpreter.
 """
 import json as _json
+import os
 
 import numpy as _np
 
@@ -25,6 +26,7 @@ from ._native import (  # noqa: F401
     landmark_maps,
     make_shape,
     oriented_canonical_form,
+    parse_mesh,
     read_mesh,
     read_skeleton,
     skeleton_distances,
@@ -54,8 +56,8 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     min_scoping_core_share, unity_length_tolerance, trunk_by_paired, ic_sigma_ratio, ...
     (see PrepareOptions in pipeline/prepare_shape.h; an unknown name is refused).
     """
-    if isinstance(mesh, str):
-        name = name or mesh
+    if isinstance(mesh, (str, os.PathLike)):
+        name = name or os.fspath(mesh)
         mesh = read_mesh(mesh)
     vertices, faces = mesh
     return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name, progress, dict(options or {}))

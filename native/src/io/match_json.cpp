@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "symcorr/core/exceptions.h"
+#include "symcorr/io/atomic_file.h"
 
 namespace symcorr {
 
@@ -84,10 +85,10 @@ std::string match_to_json(const PreparedShape& P, const PreparedShape& Q, const 
 }
 
 void write_match_json(const std::string& path, const std::string& text) {
-  std::ofstream os(path);
-  if (!os) throw IOError("cannot write '" + path + "'");
+  AtomicFileWriter file(path);
+  std::ostream& os = file.stream();
   os << text << '\n';
-  if (!os) throw IOError("write to '" + path + "' failed");
+  file.commit();
 }
 
 }  // namespace symcorr

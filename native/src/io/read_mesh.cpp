@@ -1,197 +1,111 @@
 #include "symcorr/io/read_mesh.h"
 
-#include <OpenMesh/Core/IO/IOManager.hh>
-#include <OpenMesh/Core/IO/importer/BaseImporter.hh>
-#include <OpenMesh/Core/System/omstream.hh>
-
 #include <algorithm>
 #include <cctype>
-#include <cmath>
+#include <filesystem>
 #include <fstream>
 #include <iomanip>
-#include <sstream>
+#include <system_error>
 
+#include "mesh_parsers.h"
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/validate_mesh.h"
+#include "symcorr/io/atomic_file.h"
 
 namespace symcorr {
 namespace {
 
-using OpenMesh::FaceHandle;
-using OpenMesh::HalfedgeHandle;
-using OpenMesh::VertexHandle;
-using OpenMesh::IO::BaseImporter;
-
-// Importer that records the file's vertices and polygons exactly as the
-// parser sees them: no topology, so nothing is duplicated or dropped.
-class RawImporter : public BaseImporter {
- public:
-  std::vector<std::array<double, 3>> points;
-  std::vector<std::vector<int>> polygons;
-
-  VertexHandle add_vertex(const OpenMesh::Vec3f& p) override { return push(p[0], p[1], p[2]); }
-  VertexHandle add_vertex(const OpenMesh::Vec3d& p) override { return push(p[0], p[1], p[2]); }
-  VertexHandle add_vertex() override { return push(0, 0, 0); }
-  HalfedgeHandle add_edge(VertexHandle, VertexHandle) override { return HalfedgeHandle(); }
-  FaceHandle add_face(const VHandles& idx) override {
-    std::vector<int> poly;
-    poly.reserve(idx.size());
-    for (const auto& vh : idx) poly.push_back(vh.idx());
-    polygons.push_back(std::move(poly));
-    return FaceHandle(static_cast<int>(polygons.size()) - 1);
-  }
-  FaceHandle add_face(HalfedgeHandle) override { return FaceHandle(); }
-  void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec2f>&) override {}
-  void add_face_texcoords(FaceHandle, VertexHandle, const std::vector<OpenMesh::Vec3f>&) override {}
-  void set_face_texindex(FaceHandle, int) override {}
-  void set_point(VertexHandle vh, const OpenMesh::Vec3f& p) override {
-    if (vh.idx() >= 0 && vh.idx() < static_cast<int>(points.size()))
-      points[vh.idx()] = {double(p[0]), double(p[1]), double(p[2])};
-  }
-  void set_halfedge(VertexHandle, HalfedgeHandle) override {}
-  void set_normal(VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_normal(VertexHandle, const OpenMesh::Vec3d&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(VertexHandle, const OpenMesh::Vec4f&) override {}
-  void set_texcoord(VertexHandle, const OpenMesh::Vec2f&) override {}
-  void set_status(VertexHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_next(HalfedgeHandle, HalfedgeHandle) override {}
-  void set_face(HalfedgeHandle, FaceHandle) override {}
-  void request_face_texcoords2D() override {}
-  void set_texcoord(HalfedgeHandle, const OpenMesh::Vec2f&) override {}
-  void set_texcoord(VertexHandle, const OpenMesh::Vec3f&) override {}
-  void set_texcoord(HalfedgeHandle, const OpenMesh::Vec3f&) override {}
-  void set_status(HalfedgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(OpenMesh::EdgeHandle, const OpenMesh::Vec4f&) override {}
-  void set_status(OpenMesh::EdgeHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void set_normal(FaceHandle, const OpenMesh::Vec3f&) override {}
-  void set_normal(FaceHandle, const OpenMesh::Vec3d&) override {}
-  void set_color(FaceHandle, const OpenMesh::Vec3uc&) override {}
-  void set_color(FaceHandle, const OpenMesh::Vec4uc&) override {}
-  void set_color(FaceHandle, const OpenMesh::Vec3f&) override {}
-  void set_color(FaceHandle, const OpenMesh::Vec4f&) override {}
-  void set_status(FaceHandle, const OpenMesh::Attributes::StatusInfo&) override {}
-  void add_texture_information(int, std::string) override {}
-  size_t n_vertices() const override { return points.size(); }
-  size_t n_faces() const override { return polygons.size(); }
-  size_t n_edges() const override { return 0; }
-
- private:
-  VertexHandle push(double x, double y, double z) {
-    points.push_back({x, y, z});
-    return VertexHandle(static_cast<int>(points.size()) - 1);
-  }
-};
-
 std::string lower_extension(const std::string& path) {
   const auto dot = path.find_last_of('.');
-  if (dot == std::string::npos) return "";
+  const auto slash = path.find_last_of("/\\");
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return "";
   std::string ext = path.substr(dot + 1);
   std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
   return ext;
+}
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return std::tolower(c); });
+  return s;
 }
 
 bool supported(const std::string& ext) {
   return ext == "obj" || ext == "off" || ext == "ply" || ext == "stl";
 }
 
-// ASCII files: OpenMesh's parsers silently drop or misread non-finite numbers
-// ("nan", "inf"), which then shows up as a confusing index error. Find them first.
-void reject_nonfinite_tokens(const std::string& path, const std::string& ext) {
-  std::ifstream is(path, std::ios::binary);
-  std::string head(5, '\0');
-  is.read(&head[0], 5);
-  std::string lower = head;
-  std::transform(lower.begin(), lower.end(), lower.begin(), [](unsigned char c) { return std::tolower(c); });
-  if (ext == "stl" && lower != "solid") return;  // binary STL: values checked after parsing
-  is.clear();
-  is.seekg(0);
-  std::string line;
-  long long line_no = 0;
-  bool ply_binary = false;
-  while (std::getline(is, line)) {
-    ++line_no;
-    if (ext == "ply" && line.rfind("format binary", 0) == 0) ply_binary = true;
-    if (ext == "ply" && line.rfind("end_header", 0) == 0 && ply_binary) return;
-    if (line_no > 50000000) return;
-    std::istringstream ls(line);
-    std::string tok;
-    while (ls >> tok) {
-      std::string t = tok;
-      std::transform(t.begin(), t.end(), t.begin(), [](unsigned char c) { return std::tolower(c); });
-      if (!t.empty() && (t[0] == '+' || t[0] == '-')) t = t.substr(1);
-      if (t == "nan" || t == "inf" || t == "infinity" || t.rfind("nan(", 0) == 0)
-        throw InvalidInputError("'" + path + "' line " + std::to_string(line_no) + ": non-finite number '" + tok +
-                                "' (NaN or infinity in the mesh data)");
+TriangleMesh triangulate(io_detail::PolygonSoup&& soup) {
+  TriangleMesh mesh;
+  const Eigen::Index nv = static_cast<Eigen::Index>(soup.points.size());
+  mesh.V.resize(nv, 3);
+  for (Eigen::Index i = 0; i < nv; ++i)
+    for (int k = 0; k < 3; ++k) mesh.V(i, k) = soup.points[static_cast<size_t>(i)][k];
+  size_t nt = 0;
+  for (const auto& p : soup.polygons)
+    if (p.size() >= 3) nt += p.size() - 2;
+  if (nt > static_cast<size_t>(io_detail::kMaxElements))
+    throw InvalidInputError("the polygons make " + std::to_string(nt) + " triangles, more than " +
+                            std::to_string(io_detail::kMaxElements));
+  mesh.F.resize(static_cast<Eigen::Index>(nt), 3);
+  mesh.face_polygon.reserve(nt);
+  Eigen::Index t = 0;
+  for (size_t pi = 0; pi < soup.polygons.size(); ++pi) {
+    const auto& p = soup.polygons[pi];
+    for (size_t k = 1; k + 1 < p.size(); ++k) {
+      mesh.F.row(t++) << p[0], p[k], p[k + 1];
+      mesh.face_polygon.push_back(static_cast<int>(pi));
     }
   }
+  return mesh;
 }
 
 }  // namespace
+
+TriangleMesh parse_mesh(std::string_view data, const std::string& format) {
+  const std::string ext = lower(format);
+  if (!supported(ext))
+    throw IOError("unsupported mesh format '" + format + "' (expected obj, off, ply or stl)");
+  if (data.empty()) throw InvalidInputError("the file is empty");
+  io_detail::PolygonSoup soup = ext == "off"   ? io_detail::parse_off(data)
+                                : ext == "obj" ? io_detail::parse_obj(data)
+                                : ext == "ply" ? io_detail::parse_ply(data)
+                                               : io_detail::parse_stl(data);
+  TriangleMesh mesh = triangulate(std::move(soup));
+  validate_mesh(mesh);
+  return mesh;
+}
 
 TriangleMesh read_mesh(const std::string& path) {
   const std::string ext = lower_extension(path);
   if (!supported(ext))
     throw IOError("cannot read '" + path + "': unsupported extension '" + ext +
                   "' (expected .obj, .off, .ply or .stl)");
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw IOError("cannot read '" + path + "': file does not exist or is not readable");
-    if (probe.peek() == std::ifstream::traits_type::eof())
-      throw InvalidInputError("cannot read '" + path + "': file is empty");
-  }
-  reject_nonfinite_tokens(path, ext);
-  RawImporter importer;
-  OpenMesh::IO::Options opt;
-  omerr().disable();
-  omlog().disable();
-  omout().disable();
-  bool ok = false;
+  std::error_code ec;
+  const auto status = std::filesystem::status(path, ec);
+  if (ec || !std::filesystem::exists(status))
+    throw IOError("cannot read '" + path + "': file does not exist");
+  if (std::filesystem::is_directory(status)) throw IOError("cannot read '" + path + "': it is a directory, not a file");
+  std::ifstream is(path, std::ios::binary);
+  if (!is) throw IOError("cannot read '" + path + "': file is not readable (permissions?)");
+  std::string data;
+  is.seekg(0, std::ios::end);
+  const std::streamoff size = is.tellg();
+  if (size < 0) throw IOError("cannot read '" + path + "': cannot determine its size (not a regular file?)");
+  data.resize(static_cast<size_t>(size));
+  is.seekg(0);
+  if (size > 0 && !is.read(&data[0], size)) throw IOError("cannot read '" + path + "': read failed");
   try {
-    ok = OpenMesh::IO::IOManager().read(path, importer, opt);
-  } catch (const std::exception& e) {
-    throw IOError("cannot parse '" + path + "': " + e.what());
-  }
-  if (!ok && importer.points.empty())
-    throw IOError("cannot parse '" + path + "' as " + ext + " (malformed or truncated file)");
-
-  TriangleMesh mesh;
-  const int nv = static_cast<int>(importer.points.size());
-  mesh.V.resize(nv, 3);
-  for (int i = 0; i < nv; ++i)
-    for (int k = 0; k < 3; ++k) mesh.V(i, k) = importer.points[i][k];
-  size_t nt = 0;
-  for (const auto& p : importer.polygons)
-    if (p.size() >= 3) nt += p.size() - 2;
-  mesh.F.resize(static_cast<Eigen::Index>(nt), 3);
-  mesh.face_polygon.reserve(nt);
-  Eigen::Index t = 0;
-  for (size_t pi = 0; pi < importer.polygons.size(); ++pi) {
-    const auto& p = importer.polygons[pi];
-    for (size_t k = 1; k + 1 < p.size(); ++k) {
-      mesh.F.row(t++) << p[0], p[k], p[k + 1];
-      mesh.face_polygon.push_back(static_cast<int>(pi));
-    }
-  }
-  try {
-    validate_mesh(mesh);
+    return parse_mesh(data, ext);
   } catch (const InvalidInputError& e) {
     throw InvalidInputError("'" + path + "': " + e.what());
   }
-  return mesh;
 }
 
 void write_mesh(const std::string& path, const TriangleMesh& mesh) {
   const std::string ext = lower_extension(path);
   if (!supported(ext))
     throw IOError("cannot write '" + path + "': unsupported extension '" + ext + "'");
-  std::ofstream os(path);
-  if (!os) throw IOError("cannot write '" + path + "': cannot open for writing");
+  AtomicFileWriter file(path);
+  std::ostream& os = file.stream();
   os << std::setprecision(17);
   const int nv = mesh.n_vertices(), nf = mesh.n_faces();
   if (ext == "obj") {
@@ -204,7 +118,7 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh) {
     for (int f = 0; f < nf; ++f) os << "3 " << mesh.F(f, 0) << ' ' << mesh.F(f, 1) << ' ' << mesh.F(f, 2) << '\n';
   } else if (ext == "ply") {
     os << "ply\nformat ascii 1.0\nelement vertex " << nv
-       << "\nproperty float x\nproperty float y\nproperty float z\nelement face " << nf
+       << "\nproperty double x\nproperty double y\nproperty double z\nelement face " << nf
        << "\nproperty list uchar int vertex_indices\nend_header\n";
     for (int i = 0; i < nv; ++i) os << mesh.V(i, 0) << ' ' << mesh.V(i, 1) << ' ' << mesh.V(i, 2) << '\n';
     for (int f = 0; f < nf; ++f) os << "3 " << mesh.F(f, 0) << ' ' << mesh.F(f, 1) << ' ' << mesh.F(f, 2) << '\n';
@@ -220,7 +134,7 @@ void write_mesh(const std::string& path, const TriangleMesh& mesh) {
     }
     os << "endsolid symcorr\n";
   }
-  if (!os) throw IOError("cannot write '" + path + "': write failed (disk full?)");
+  file.commit();
 }
 
 }  // namespace symcorr

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "symcorr/core/exceptions.h"
+#include "symcorr/io/atomic_file.h"
 
 namespace symcorr {
 
@@ -147,10 +148,10 @@ Skeleton skeleton_from_json(const std::string& text, SkeletonFileInfo* info) {
 }
 
 void write_skeleton_json(const std::string& path, const Skeleton& skel, const SkeletonFileInfo& info) {
-  std::ofstream os(path);
-  if (!os) throw IOError("cannot write '" + path + "'");
+  AtomicFileWriter file(path);
+  std::ostream& os = file.stream();
   os << skeleton_to_json(skel, info) << '\n';
-  if (!os) throw IOError("write to '" + path + "' failed");
+  file.commit();
 }
 
 Skeleton read_skeleton_json(const std::string& path, SkeletonFileInfo* info) {
@@ -166,13 +167,13 @@ Skeleton read_skeleton_json(const std::string& path, SkeletonFileInfo* info) {
 }
 
 void write_skeleton_obj(const std::string& path, const Skeleton& skel) {
-  std::ofstream os(path);
-  if (!os) throw IOError("cannot write '" + path + "'");
+  AtomicFileWriter file(path);
+  std::ostream& os = file.stream();
   os << std::setprecision(9) << "# symcorr skeleton: " << skel.n_nodes() << " nodes, " << skel.n_edges() << " edges\n";
   for (int i = 0; i < skel.n_nodes(); ++i)
     os << "v " << skel.positions(i, 0) << ' ' << skel.positions(i, 1) << ' ' << skel.positions(i, 2) << '\n';
   for (const auto& e : skel.edges) os << "l " << e[0] + 1 << ' ' << e[1] + 1 << '\n';
-  if (!os) throw IOError("write to '" + path + "' failed");
+  file.commit();
 }
 
 }  // namespace symcorr

@@ -54,21 +54,13 @@ TEST(JunctionMergeTest, no_two_junctions_of_a_generated_shape_lie_within_the_mer
   }
 }
 
-TEST(JunctionMergeTest, second_pass_joins_the_split_body_of_shrec_octopus_124) {
+TEST(JunctionMergeTest, finished_skeletons_of_the_shrec_octopuses_keep_their_junctions_apart) {
   if (!test::has_data()) GTEST_SKIP() << "benchmark data not found at " << test::data_dir();
-  const TriangleMesh mesh = read_mesh(test::data_dir() + "/shrec07/124.off");
-  SkeletonOptions once;
-  once.cleanup.merge_junctions_after_refinement = false;
-  const SkeletonResult a = extract_skeleton(mesh, once);
-  const SkeletonResult b = extract_skeleton(mesh);
-  // The contraction splits the body into two junctions 0.86–0.96 refined radii apart.
-  EXPECT_EQ(test::count_kind(a.skeleton, NodeKind::Junction), 2);
-  const std::vector<double> ra = junction_link_ratios(a.skeleton);
-  ASSERT_EQ(ra.size(), 1u);
-  EXPECT_LT(ra[0], 1.0);
-  // After the second pass: one junction with all eight legs, the same ends.
-  EXPECT_EQ(test::count_kind(b.skeleton, NodeKind::Junction), 1);
-  EXPECT_EQ(test::count_kind(b.skeleton, NodeKind::End), test::count_kind(a.skeleton, NodeKind::End));
-  EXPECT_EQ(b.cleanup.merged_junctions, a.cleanup.merged_junctions + 1);
-  for (double ratio : junction_link_ratios(b.skeleton)) EXPECT_GE(ratio, 1.0);
+  const double factor = SkeletonCleanupOptions{}.junction_merge_factor;
+  for (const char* id : {"121", "122", "123", "124"}) {
+    const TriangleMesh mesh = read_mesh(test::data_dir() + "/shrec07/" + id + ".off");
+    const SkeletonResult r = extract_skeleton(mesh);
+    EXPECT_EQ(test::count_kind(r.skeleton, NodeKind::End), 8) << id;
+    for (double ratio : junction_link_ratios(r.skeleton)) EXPECT_GE(ratio, factor) << id;
+  }
 }
