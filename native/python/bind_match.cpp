@@ -37,6 +37,14 @@ MatchOptions options_from(const std::string& mode, bool partial, bool orientatio
   return o;
 }
 
+// `x` as an int option value: integral and within int's range (the library checks the range
+// that makes sense; this only keeps the conversion defined).
+int as_int(const std::string& key, double x) {
+  if (!(x >= -2147483648.0 && x <= 2147483647.0) || x != std::floor(x))
+    throw InvalidInputError("option '" + key + "' must be an integer, got " + py::repr(py::float_(x)).cast<std::string>());
+  return static_cast<int>(x);
+}
+
 // Named numeric options of a match (`tolerances=` of symcorr.match), for experiments and tuning.
 void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
   for (const auto& [k, v] : tolerances) {
@@ -53,18 +61,18 @@ void apply_tolerances(MatchOptions& o, const py::dict& tolerances) {
     else if (key == "part_consistency") o.search.part_consistency = x != 0;
     else if (key == "rotation_distortion") o.search.rotation_distortion_tolerance = x;
     else if (key == "orientation_confidence") o.search.orientation_confidence = x;
-    else if (key == "spatial_references") o.search.spatial_references = static_cast<int>(x);
+    else if (key == "spatial_references") o.search.spatial_references = as_int(key, x);
     else if (key == "spatial_both_directions") o.search.spatial_both_directions = x != 0;
     else if (key == "spatial_flat_volume") o.search.spatial_flat_volume = x;
     else if (key == "spatial_max_stress") o.search.spatial_max_stress = x;
     else if (key == "part_share") o.search.part_share_tolerance = x;
-    else if (key == "null_slack") o.search.null_slack = static_cast<int>(x);
-    else if (key == "max_candidates") o.search.max_candidates = std::max(1, static_cast<int>(x));
+    else if (key == "null_slack") o.search.null_slack = as_int(key, x);
+    else if (key == "max_candidates") o.search.max_candidates = as_int(key, x);
     else if (key == "min_length_ratio") o.voting.min_length_ratio = x;
     else if (key == "profile_scale") o.voting.profile_scale = x;
     else if (key == "icd_power") o.voting.icd_power = x;
     else if (key == "min_vote_share") o.sa.min_vote_share = x;
-    else if (key == "sa_iterations") o.sa.max_iterations = static_cast<int>(x);
+    else if (key == "sa_iterations") o.sa.max_iterations = as_int(key, x);
     else throw InvalidInputError("unknown tolerance '" + key + "'");
   }
 }
@@ -75,10 +83,10 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     const std::string key = py::str(k);
     const double x = v.cast<double>();
     if (!std::isfinite(x) || x < 0) throw InvalidInputError("prepare option '" + key + "' must be finite and >= 0");
-    if (key == "canonical_samples") o.canonical_form.samples = static_cast<int>(x);
+    if (key == "canonical_samples") o.canonical_form.samples = as_int(key, x);
     else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
-    else if (key == "canonical_candidate_axes") o.canonical_form.candidate_axes = static_cast<int>(x);
-    else if (key == "canonical_max_decided_axis") o.canonical_form.max_decided_axis = static_cast<int>(x);
+    else if (key == "canonical_candidate_axes") o.canonical_form.candidate_axes = as_int(key, x);
+    else if (key == "canonical_max_decided_axis") o.canonical_form.max_decided_axis = as_int(key, x);
     else if (key == "canonical_checks") {  // 0: no check forms; else keep the default sample counts
       if (x == 0) o.canonical_form.check_samples.clear();
     }
@@ -90,9 +98,9 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "min_scoping_core_share") o.diagnosis.min_scoping_core_share = x;
     else if (key == "unity_length_tolerance") o.diagnosis.unity_length_tolerance = x;
     else if (key == "trunk_by_paired") o.trunk_by_paired = x != 0;
-    else if (key == "trunk_min_pairs") o.trunk_min_pairs = static_cast<int>(x);
+    else if (key == "trunk_min_pairs") o.trunk_min_pairs = as_int(key, x);
     else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
-    else if (key == "profile_bins") o.profile.bins = static_cast<int>(x);
+    else if (key == "profile_bins") o.profile.bins = as_int(key, x);
     else if (key == "profile_range") o.profile.range = x;
     else throw InvalidInputError("unknown prepare option '" + key + "'");
   }

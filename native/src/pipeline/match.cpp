@@ -2,7 +2,19 @@
 
 #include <algorithm>
 
+#include "symcorr/core/option_checks.h"
+
 namespace symcorr {
+
+void validate_options(const MatchOptions& o) {
+  validate_options(o.prepare);
+  validate_options(o.search);
+  validate_options(o.sa);
+  check_option("min_length_ratio", o.voting.min_length_ratio, 0, 1);
+  check_option("icd_epsilon", o.voting.icd_epsilon, 0, 1e6);
+  check_option("profile_scale", o.voting.profile_scale, 0, 1e6);
+  check_option("icd_power", o.voting.icd_power, 0, 10);
+}
 
 MatchOptions MatchOptions::for_mode(MatchMode mode) {
   MatchOptions o;
@@ -25,6 +37,7 @@ MatchOptions MatchOptions::for_mode(MatchMode mode) {
 }
 
 MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const MatchOptions& o) {
+  validate_options(o);
   MatchResult r;
   if (!P.oriented || !Q.oriented) r.messages.push_back("orientation test skipped: a surface is not consistently oriented");
   SearchOptions so = o.search;
@@ -66,6 +79,7 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
 
 MatchResult match_meshes(const TriangleMesh& source, const TriangleMesh& target, const MatchOptions& o,
                          PreparedShape* ps, PreparedShape* pt, const Skeleton* ss, const Skeleton* ts) {
+  validate_options(o);  // before two preparations, not after them
   StageTimings prep;
   PreparedShape P, Q;
   {

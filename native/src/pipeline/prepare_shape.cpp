@@ -1,5 +1,7 @@
 #include "symcorr/pipeline/prepare_shape.h"
 
+#include "symcorr/core/option_checks.h"
+
 #include "symcorr/embedding/oriented_canonical_form.h"
 
 #include <Eigen/Geometry>
@@ -48,8 +50,24 @@ void check_orientation(const TriangleMesh& m, double& inconsistent_fraction, dou
 
 }  // namespace
 
+void validate_options(const PrepareOptions& o) {
+  validate_options(o.skeleton);
+  check_option("trunk_min_pairs", o.trunk_min_pairs, 0, 1000);
+  check_option("canonical_samples", o.canonical_form.samples, 4, 10000);
+  check_option("canonical_candidate_axes", o.canonical_form.candidate_axes, 3, 100);
+  check_option("canonical_min_volume_ratio", o.canonical_form.min_volume_ratio, 0, 1);
+  check_option("canonical_max_decided_axis", o.canonical_form.max_decided_axis, 2, 100);
+  for (int k : o.canonical_form.check_samples) check_option("canonical check_samples", k, 4, 10000);
+  check_option("orientation_min_chirality", o.orientation_min_chirality, 0, 1);
+  check_option("orientation_component_share", o.orientation_component_share, 0, 1e6);
+  check_option_above("ic_sigma_ratio", o.ic.sigma_ratio, 0, 100);
+  check_option("profile_bins", o.profile.bins, 2, 100000);
+  check_option_above("profile_range", o.profile.range, 0, 1e6);
+}
+
 PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt, const Skeleton* given,
                             const std::string& name) {
+  validate_options(opt);
   PreparedShape S;
   S.name = name;
   S.mesh = mesh;

@@ -1,11 +1,18 @@
 #include "symcorr/refine/sa_iteration.h"
 
+#include "symcorr/core/option_checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <set>
 
 namespace symcorr {
+
+void validate_options(const SAOptions& o) {
+  check_option("sa_iterations", o.max_iterations, 0, 1e6);
+  check_option("min_vote_share", o.min_vote_share, 0, 1);
+}
 namespace {
 
 struct Correspondence {

@@ -1,5 +1,8 @@
 #include "symcorr/search/correspondence_search.h"
 
+#include "symcorr/core/exceptions.h"
+#include "symcorr/core/option_checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
@@ -252,7 +255,13 @@ std::vector<PairVerdict> explain_correspondence(const PreparedShape& P, const Pr
   for (size_t k = 0; k < order.size(); ++k) level_of[order[k]] = static_cast<int>(k);
   std::vector<bool> q_used(Q.n_features(), false);
   for (const auto& [p, q] : pairs) {
-    if (p < 0 || p >= P.n_features() || q < 0 || q >= Q.n_features() || target_of[p] >= 0 || q_used[q]) continue;
+    if (p < 0 || p >= P.n_features() || q < 0 || q >= Q.n_features())
+      throw InvalidInputError("pair " + std::to_string(p) + ":" + std::to_string(q) + " is out of range: the source has " +
+                              std::to_string(P.n_features()) + " feature nodes, the target " +
+                              std::to_string(Q.n_features()));
+    if (target_of[p] >= 0 || q_used[q])
+      throw InvalidInputError("pair " + std::to_string(p) + ":" + std::to_string(q) +
+                              " repeats a feature node (a correspondence is one-to-one)");
     target_of[p] = q;
     q_used[q] = true;
   }
@@ -268,7 +277,29 @@ std::vector<PairVerdict> explain_correspondence(const PreparedShape& P, const Pr
   return out;
 }
 
+void validate_options(const SearchOptions& o) {
+  const std::pair<const char*, double> tolerances[] = {
+      {"part_share_tolerance", o.part_share_tolerance},
+      {"centricity_tolerance", o.centricity_tolerance},
+      {"trunk_tolerance", o.trunk_tolerance},
+      {"trunk_core_share_tolerance", o.trunk_core_share_tolerance},
+      {"path_length_tolerance", o.path_length_tolerance},
+      {"path_radius_tolerance", o.path_radius_tolerance},
+      {"rotation_distortion_tolerance", o.rotation_distortion_tolerance},
+      {"spatial_flat_volume", o.spatial_flat_volume},
+      {"spatial_max_stress", o.spatial_max_stress}};
+  for (const auto& [name, x] : tolerances) check_option(name, x, 0, 1e6);
+  check_option("orientation_confidence", o.orientation_confidence, 0, 1);
+  check_option("spatial_references", o.spatial_references, 0, 1000);
+  check_option("max_tree_nodes", static_cast<double>(o.max_tree_nodes), 1, 1e12);
+  check_option("max_candidates", o.max_candidates, 1, 1e7);
+  check_option("null_slack", o.null_slack, 0, 1000);
+  check_option("min_matches", o.min_matches, 0, 1000);
+  check_option("min_leaf_ratio", o.min_leaf_ratio, 0, 1);
+}
+
 SearchResult correspondence_search(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& o) {
+  validate_options(o);
   Searcher s(P, Q, o);
   s.order = search_order(P, o.mode);
   s.res.order = s.order;

@@ -1,5 +1,7 @@
 #include "symcorr/skeleton/extract_skeleton.h"
 
+#include "symcorr/core/option_checks.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -246,7 +248,26 @@ constexpr double kQuantization = 1.0 / (1 << 20);
 
 }  // namespace
 
+void validate_options(const SkeletonOptions& o) {
+  check_option_above("max_triangle_angle_deg", o.mcf.max_triangle_angle_deg, 60, 180);
+  check_option_above("min_edge_length_ratio", o.mcf.min_edge_length_ratio, 0, 0.5);
+  check_option_above("quality_speed_tradeoff", o.mcf.quality_speed_tradeoff, 0, 1e6);
+  check_option_above("medially_centered_speed_tradeoff", o.mcf.medially_centered_speed_tradeoff, 0, 1e6);
+  check_option_above("area_variation_factor", o.mcf.area_variation_factor, 0, 1);
+  check_option("max_iterations", o.mcf.max_iterations, 1, 100000);
+  check_option("merge_length_ratio", o.cleanup.merge_length_ratio, 0, 1);
+  check_option("spur_length_ratio", o.cleanup.spur_length_ratio, 0, 1);
+  check_option("spur_radius_factor", o.cleanup.spur_radius_factor, 0, 100);
+  check_option("junction_merge_factor", o.cleanup.junction_merge_factor, 0, 100);
+  if (o.proxy_target_vertices != 0) check_option("proxy_target_vertices (0 = never)", o.proxy_target_vertices, 100, 1e8);
+  check_option("decimation_max_aspect", o.decimation_max_aspect, 1, 1e6);
+  check_option("max_hole_edges", o.max_hole_edges, 0, 1e9);
+  check_option_above("level_set_voxel_ratio", o.level_set_voxel_ratio, 0, 0.5);
+  check_option("min_component_area_ratio", o.min_component_area_ratio, 0, 1);
+}
+
 SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions& opt) {
+  validate_options(opt);
   // Option canonical_frame. The contraction, the decimation and the level-set voxels react to the
   // frame and to rounding: a rotated, moved or scaled copy of a mesh gave another skeleton (CGAL's
   // cow rotated: 200 nodes instead of 226), and at tiny scales CGAL's absolute tolerances coarsen it.
@@ -309,7 +330,25 @@ SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const Skele
   Skeleton all;
   all.vertex_node.assign(mesh.n_vertices(), -1);
   std::string first_error;
-  auto absorbed = [&](int c) { return c != largest && comp_area[c] < opt.min_component_area_ratio * total_area; };
+  // Debris is judged against the largest component, not the total: a mesh of many equal pieces
+  // keeps them all.
+  auto absorbed = [&](int c) {
+    return c != largest && comp_area[c] < opt.min_component_area_ratio * comp_area[largest];
+  };
+  {
+    int n_absorbed = 0;
+    double absorbed_area = 0;
+    for (int c = 0; c < comps.count; ++c)
+      if (absorbed(c)) {
+        ++n_absorbed;
+        absorbed_area += comp_area[c];
+      }
+    if (n_absorbed > 0)
+      res.messages.push_back(std::to_string(n_absorbed) + " of " + std::to_string(comps.count) +
+                             " mesh components (" + std::to_string(100.0 * absorbed_area / total_area).substr(0, 4) +
+                             "% of the area) are smaller than " + std::to_string(opt.min_component_area_ratio) +
+                             " x the largest: no skeleton of their own, their vertices map to the nearest node");
+  }
   // Progress range of each component: proportional to its face count.
   ProgressMeter meter(opt.progress);
   meter.report(0.0);

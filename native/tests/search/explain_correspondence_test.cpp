@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include "symcorr/core/exceptions.h"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -55,8 +57,12 @@ TEST(ExplainCorrespondenceTest, a_junction_matched_to_an_end_is_rejected_by_the_
   const int junction = first_feature(P, NodeKind::Junction), end = first_feature(P, NodeKind::End);
   ASSERT_GE(junction, 0);
   ASSERT_GE(end, 0);
-  const auto v = explain_correspondence(P, P, {{junction, end}, {end, junction}, {-1, 3}, {junction, 0}});
-  ASSERT_EQ(v.size(), 2u);  // the out-of-range pair and the repeated source are ignored
+  const auto v = explain_correspondence(P, P, {{junction, end}, {end, junction}});
+  ASSERT_EQ(v.size(), 2u);
+  // An out-of-range id and a repeated feature are errors, not silently dropped pairs.
+  EXPECT_THROW(explain_correspondence(P, P, {{junction, end}, {-1, 3}}), InvalidInputError);
+  EXPECT_THROW(explain_correspondence(P, P, {{junction, end}, {P.n_features(), 0}}), InvalidInputError);
+  EXPECT_THROW(explain_correspondence(P, P, {{junction, end}, {junction, 0}}), InvalidInputError);
   for (const auto& x : v) EXPECT_EQ(x.failed_test, static_cast<int>(PruneTest::Kind));
   // With the kind test off the same pairs get past it (and fail a later test or pass).
   SearchOptions o;

@@ -50,6 +50,10 @@ struct MatchResult {
 /// \brief Match prepared shapes (source `P`, target `Q`).
 MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const MatchOptions& options);
 
+/// \brief Check every numeric option of a match (preparation, search, voting, SA iteration);
+/// `match_prepared` and `match_meshes` call it first. \throw InvalidInputError naming the option.
+void validate_options(const MatchOptions& options);
+
 /// \brief Prepare both meshes (skeletons optional) and match them.
 MatchResult match_meshes(const TriangleMesh& source, const TriangleMesh& target, const MatchOptions& options,
                          PreparedShape* prepared_source = nullptr, PreparedShape* prepared_target = nullptr,

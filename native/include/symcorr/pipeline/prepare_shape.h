@@ -59,6 +59,10 @@ struct PrepareOptions {
   ProgressCallback progress;           ///< optional progress callback
 };
 
+/// \brief Check the numeric options of the preparation (and of its skeleton extraction);
+/// `prepare_shape` calls it first. \throw InvalidInputError naming the option.
+void validate_options(const PrepareOptions& options);
+
 /// \brief Prepare `mesh` for matching. When `given_skeleton` is not null it is
 /// used (after `remap_skeleton_to_mesh` if its vertex map does not fit the mesh).
 /// \throw InvalidInputError for unusable meshes or skeletons; never crashes.

@@ -36,6 +36,9 @@ struct SAOptions {
   double min_vote_share = 0.05; ///< final pairs need at least this share of their row's votes; default 0.05
 };
 
+/// \brief Check `options` (rounds in [0, 10⁶], vote share in [0, 1]). \throw InvalidInputError.
+void validate_options(const SAOptions& options);
+
 /// The final correspondence.
 struct SAResult {
   std::vector<std::pair<int, int>> matches;  ///< (source feature, target feature), sorted by source

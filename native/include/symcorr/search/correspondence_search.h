@@ -148,6 +148,11 @@ struct SearchResult {
 /// \brief Run the combinatorial search between prepared shapes `P` (source) and `Q` (target).
 SearchResult correspondence_search(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& options = {});
 
+/// \brief Check every numeric option of `options` against its valid range (tolerances finite and
+/// ≥ 0, budgets positive and bounded); `correspondence_search` calls it first.
+/// \throw InvalidInputError naming the option, its range and the value.
+void validate_options(const SearchOptions& options);
+
 /// Verdict on one pair of a given correspondence (`explain_correspondence`).
 struct PairVerdict {
   int source = -1;        ///< source feature
@@ -159,7 +164,7 @@ struct PairVerdict {
 /// \brief Walk the search tree along a given correspondence (pairs in any order): every pair is
 /// tested, in search order, against the pairs before it, as the search would test it, and
 /// kept afterwards whatever the verdict. A debugging aid: says why a known correspondence is
-/// not among the candidates. Pairs with out-of-range or repeated features are ignored.
+/// not among the candidates. \throw InvalidInputError for a feature id out of range or used twice.
 std::vector<PairVerdict> explain_correspondence(const PreparedShape& P, const PreparedShape& Q,
                                                 const std::vector<std::pair<int, int>>& pairs,
                                                 const SearchOptions& options = {});

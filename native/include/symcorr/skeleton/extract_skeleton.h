@@ -37,14 +37,20 @@ struct SkeletonOptions {
   double decimation_max_aspect = 5.0;      ///< refuse decimation collapses creating triangles of higher aspect ratio; default 5
   int max_hole_edges = 400;                ///< holes with more boundary edges go to the level-set path; default 400
   double level_set_voxel_ratio = 1.0 / 150.0;  ///< voxel size of the level-set proxy, × D; default 1/150
-  double min_component_area_ratio = 0.01;  ///< components below this fraction of the total area get no skeleton
-                                           ///< of their own (their vertices join the nearest node); default 0.01
+  double min_component_area_ratio = 0.01;  ///< components below this fraction of the largest component's area get
+                                           ///< no skeleton of their own (their vertices join the nearest node; the
+                                           ///< result's messages say how many); default 0.01
   bool canonical_frame = true;             ///< run on a copy in the surface's own frame (core/surface_frame.h), in
                                            ///< bounding-box units snapped to a 2^-20 grid, so rotated, moved and
                                            ///< scaled copies of a mesh give the same skeleton (and tiny meshes are not
                                            ///< coarsened by CGAL's absolute tolerances); default true
   ProgressCallback progress;               ///< optional progress callback (stage, fraction)
 };
+
+/// \brief Check every numeric option of `options` (the contraction's, the clean-up's and the
+/// proxy's) against its valid range; `extract_skeleton` calls it first.
+/// \throw InvalidInputError naming the option, its range and the value.
+void validate_options(const SkeletonOptions& options);
 
 /// How one mesh component was processed.
 struct ComponentReport {
