@@ -370,7 +370,7 @@ class Runner:
         self.args = args
         self.tmpdir = tmpdir
         self.meshes = {}  # key -> MeshData
-        self.copy = 0  # --perturb: which translated copy of every mesh is being matched
+        self.copy = 0  # --perturb: which noisy copy of every mesh is being matched
         self.prepared_by_copy = {0: {}}
         self.prepared = self.prepared_by_copy[0]  # (key, mode) -> dict(shape|error, seconds)
         self.composites = {}  # key -> (V, F, info, path)
@@ -379,7 +379,7 @@ class Runner:
         self.chirality = {}  # (key, landmark file) -> (landmark handedness sign, orientation sign)
 
     def set_copy(self, k):
-        """Switch to translated copy k (0 = the file as is); frees the shapes of the other copies."""
+        """Switch to noisy copy k (0 = the file as is); frees the shapes of the other copies."""
         for c, prep in self.prepared_by_copy.items():
             if c != k:
                 for p in prep.values():
@@ -388,14 +388,16 @@ class Runner:
         self.prepared = self.prepared_by_copy.setdefault(k, {})
 
     def offset(self, V):
-        """Translation of copy k: k·1.37 % of the bounding-box diagonal along a fixed skew direction.
-        Geodesics and ground truth are unchanged; skeleton extraction sees other rounding (and other
-        level-set voxels), so the spread over copies measures the engine's sensitivity to it."""
+        """Copy k: every vertex moved by a seeded random vector of at most 1e-6 x the bounding-box
+        diagonal (about the rounding of a float32 file). Nothing a user could see changes, and the
+        ground truth stays valid; the spread over copies is the engine's sensitivity to noise at
+        that level, i.e. how much of a single result is luck. (Translations are not used: the
+        skeleton's surface frame makes them exactly invariant.)"""
         if self.copy == 0:
             return V
-        d = np.array([1.0, 0.618, 0.382])
         diag = float(np.linalg.norm(V.max(axis=0) - V.min(axis=0)))
-        return V + (self.copy * 0.0137 * diag / np.linalg.norm(d)) * d
+        rng = np.random.default_rng(1000 + self.copy)
+        return V + rng.uniform(-1.0, 1.0, size=V.shape) * (1e-6 * diag / np.sqrt(3.0))
 
     # -- meshes
     def mesh(self, key):
@@ -652,7 +654,7 @@ def robustness(all_rows, modes, copies):
 
 def robustness_table(robust, modes, copies):
     head = "| category | pairs |" + "".join(" %s P strict | %s P flip | %s recall |" % (m, m, m) for m in modes)
-    out = ["## Robustness: mean ± sd over %d translated copies (scripts/evaluate.py --perturb %d)" % (copies, copies),
+    out = ["## Robustness: mean ± sd over %d copies with vertex noise of 1e-6 x the diagonal (scripts/evaluate.py --perturb %d)" % (copies, copies),
            "", head, "|---|---:|" + "---:|---:|---:|" * len(modes)]
     pm = lambda d: "-" if d["mean"] is None else "%.2f ± %.2f" % (d["mean"], d["sd"] or 0.0)  # noqa: E731
     for e in robust:
@@ -1035,9 +1037,9 @@ def main(argv=None):
                          "the measured preparation times then exclude the skeleton")
     ap.add_argument("--keep-composites", metavar="DIR", help="keep the composite meshes in DIR (outside the repo)")
     ap.add_argument("--perturb", type=int, default=1, metavar="K",
-                    help="match K copies of every pair, copy k translated by k·1.37%% of the bounding-box diagonal "
-                         "(skeletons differ at rounding/voxel level); tables are of copy 0, plus mean ± sd over the "
-                         "copies per category (default 1: no perturbation)")
+                    help="match K copies of every pair, copy k >= 1 with seeded vertex noise of at most 1e-6 of the "
+                         "bounding-box diagonal; tables are of copy 0, plus mean ± sd over the copies per category "
+                         "(default 1: no perturbation)")
     args = ap.parse_args(argv)
     args.data = os.path.abspath(args.data)
     args.disable = [d for d in args.disable.split(",") if d]
