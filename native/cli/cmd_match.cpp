@@ -127,7 +127,7 @@ int cmd_match(int argc, char** argv) {
       }
       std::cout << "search: " << r.search.visited << " tree nodes visited, " << r.search.leaves << " leaves, "
                 << r.candidates << " candidates, " << r.electors << " electors, best path " << r.search.best_matches
-                << " matches" << (r.search.budget_hit ? " (node budget hit)" : "") << "\n  pruned:";
+                << " matches" << (r.search.work_budget_hit ? " (work budget hit)" : r.search.budget_hit ? " (node budget hit)" : "") << "\n  pruned:";
       for (int t = 0; t < kPruneTestCount; ++t)
         std::cout << " " << prune_test_name(static_cast<PruneTest>(t)) << "=" << r.search.pruned[t];
       std::cout << "\nSA iteration: " << r.sa.initial_paths << " initial paths, " << r.sa.iterations << " rounds, "

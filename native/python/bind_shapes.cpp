@@ -30,15 +30,16 @@ void bind_shapes(py::module_& m) {
           else if (name == "torus") mesh = make_torus(0.5, 0.16, o);
           else if (name == "double_torus") mesh = make_double_torus(o);
           else if (name == "stick") mesh = make_stick(1.6, 0.08, o);
+          else if (name == "hedgehog") mesh = make_hedgehog(limbs > 0 ? limbs : 30, o);
           else
             throw InvalidInputError("unknown shape '" + name +
-                                    "' (quadruped, humanoid, humanoid_feet, octopus, limbed, torus, double_torus, stick)");
+                                    "' (quadruped, humanoid, humanoid_feet, octopus, limbed, torus, double_torus, stick, hedgehog)");
         }
         return arrays(mesh);
       },
       py::arg("name"), py::arg("voxel_size") = 0.02, py::arg("limbs") = 0,
       "Generated closed test shape as (vertices, faces): quadruped, humanoid, humanoid_feet, octopus, limbed, torus, "
-      "double_torus, stick. `limbs` sets the leg count of octopus / limbed.");
+      "double_torus, stick, hedgehog. `limbs` sets the leg count of octopus / limbed and the spike count of hedgehog.");
 }
 
 }  // namespace symcorr::python

@@ -88,3 +88,25 @@ def test_cli_checks_outputs_and_arguments_before_the_work(cli, tmp_path):
     cut.write_text(TET[:-3])
     r = subprocess.run([cli, "match", str(cut), str(mesh), "-o", str(good)], capture_output=True, text=True)
     assert r.returncode == 2 and "vertex 2 of face 3" in r.stderr and good.read_text() == "earlier result"
+
+
+def test_options_are_validated_once_with_one_message(symcorr, cli, tmp_path):
+    V, F = symcorr.make_shape("stick", voxel_size=0.04)
+    with pytest.raises(symcorr.InvalidInputError) as exc:
+        symcorr.extract_skeleton(V, F, quality=float("nan"))
+    message = str(exc.value)
+    assert "quality_speed_tradeoff" in message
+    for bad in ({"target_vertices": -5}, {"max_iterations": 0}, {"merge_ratio": -1.0}):
+        with pytest.raises(symcorr.InvalidInputError):
+            symcorr.extract_skeleton(V, F, **bad)
+    mesh = tmp_path / "stick.off"
+    symcorr.write_mesh(mesh, V, F)
+    r = subprocess.run([cli, "skeleton", str(mesh), "--quality", "nan", "-o", str(tmp_path / "s.json")],
+                       capture_output=True, text=True)
+    assert r.returncode == 2 and message in r.stderr  # the same message as in Python
+    assert not (tmp_path / "s.json").exists()
+    P = symcorr.prepare(pathlib.Path(mesh))  # a pathlib.Path is accepted here too
+    with pytest.raises(symcorr.InvalidInputError, match="sa_iterations"):
+        symcorr.match(P, P, tolerances={"sa_iterations": 1e12})
+    with pytest.raises(symcorr.InvalidInputError, match="out of range"):
+        symcorr.explain(P, P, [(0, 99)])

@@ -73,10 +73,10 @@ std::string match_to_json(const PreparedShape& P, const PreparedShape& Q, const 
   if (!r.reason.empty()) j["reason"] = r.reason;
   json pruned = json::object();
   for (int t = 0; t < kPruneTestCount; ++t) pruned[prune_test_name(static_cast<PruneTest>(t))] = r.search.pruned[t];
-  j["stats"] = {{"tree_nodes_visited", r.search.visited}, {"pruned", pruned},     {"leaves", r.search.leaves}, {"icd_terms", r.search.icd_terms},
-                {"budget_hit", r.search.budget_hit},      {"candidates", r.candidates}, {"electors", r.electors},
+  j["stats"] = {{"tree_nodes_visited", r.search.visited}, {"pruned", pruned},     {"leaves", r.search.leaves}, {"icd_terms", r.search.icd_terms}, {"work", r.search.work},
+                {"budget_hit", r.search.budget_hit}, {"work_budget_hit", r.search.work_budget_hit},      {"candidates", r.candidates}, {"electors", r.electors},
                 {"sa_iterations", r.sa.iterations},       {"sa_accepted", r.sa.accepted},
-                {"sa_initial_paths", r.sa.initial_paths}, {"icd", r.sa.icd}};
+                {"sa_initial_paths", r.sa.initial_paths}, {"sa_work", r.sa.work}, {"icd", r.sa.icd}};
   j["messages"] = r.messages;
   json t = json::object();
   for (const auto& e : r.timings.entries) t[e.first] = e.second;

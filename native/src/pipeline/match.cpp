@@ -50,8 +50,12 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
     r.search = sr.stats;
     r.candidates = static_cast<int>(sr.candidates.size());
     t.stop();
-    if (sr.stats.budget_hit)
-      r.messages.push_back("search stopped at its node budget (" + std::to_string(so.max_tree_nodes) + " nodes)");
+    if (sr.stats.work_budget_hit)
+      r.messages.push_back("search stopped at its work budget (" + std::to_string(so.max_work) +
+                           " units): the result is the best found so far, not the best there is");
+    else if (sr.stats.budget_hit)
+      r.messages.push_back("search stopped at its node budget (" + std::to_string(so.max_tree_nodes) +
+                           " nodes): the result is the best found so far, not the best there is");
     ScopedStageTimer tv(r.timings, "voting");
     const bool profiles = P.distance_profile.rows() == P.n_features() && Q.distance_profile.rows() == Q.n_features() &&
                           P.distance_profile.cols() == Q.distance_profile.cols() && P.n_features() > 0;
@@ -69,6 +73,9 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
     }
     r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, o.sa)
                                        : greedy_selection(v, *P.ic, *Q.ic, o.sa);
+    if (r.sa.work_budget_hit)
+      r.messages.push_back("SA iteration stopped at its work budget (" + std::to_string(o.sa.max_work) +
+                           " ICD terms) after " + std::to_string(r.sa.iterations) + " rounds");
   }
   for (size_t i = 0; i < r.sa.matches.size(); ++i)
     r.matches.push_back({r.sa.matches[i].first, r.sa.matches[i].second, r.sa.score[i]});

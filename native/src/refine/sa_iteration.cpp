@@ -12,6 +12,7 @@ namespace symcorr {
 void validate_options(const SAOptions& o) {
   check_option("sa_iterations", o.max_iterations, 0, 1e6);
   check_option("min_vote_share", o.min_vote_share, 0, 1);
+  check_option("sa_max_work", static_cast<double>(o.max_work), 1, 1e15);
 }
 namespace {
 
@@ -90,12 +91,19 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
   };
   double g = 0.0;
   int tried = 0;
-  for (size_t k = 0; k < ranked.size() && tried < o.max_iterations && !covered(cur); ++k) {
+  // Work of one global score: its ICD sums k⁴ table terms for k pairs.
+  auto charge = [&](const Correspondence& c) {
+    const double k = static_cast<double>(c.pairs().size());
+    r.work += static_cast<long long>(std::min(1e15, k * k * k * k));
+    if (r.work >= o.max_work) r.work_budget_hit = true;
+  };
+  for (size_t k = 0; k < ranked.size() && tried < o.max_iterations && !covered(cur) && !r.work_budget_hit; ++k) {
     const int id = ranked[k];
     Correspondence alt = cur;
     alt.add_path(cands[id], id);
     if (alt.pairs().size() == cur.pairs().size()) continue;  // nothing new under the 1-1 rule
     ++tried;
+    charge(alt);
     const double g_alt = global_score(alt, vhat, v.median_icd, a, b, nullptr);
     if (k == 0 || g_alt >= g) {
       cur = alt;
@@ -106,7 +114,7 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
   r.initial_paths = static_cast<int>(std::count(in_use.begin(), in_use.end(), true));
   // Supplant / attempt: the untried paths in rank order.
   size_t next = 0;
-  for (; r.iterations < o.max_iterations && next < ranked.size(); ++r.iterations) {
+  for (; r.iterations < o.max_iterations && next < ranked.size() && !r.work_budget_hit; ++r.iterations) {
     // Path contributing least.
     std::vector<double> contrib(cands.size(), 0.0);
     std::set<int> used;
@@ -128,6 +136,7 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
     // Refill holes left by the supplanted path from the other paths in use.
     for (int id : ranked)
       if (in_use[id] && id != weakest) alt.add_path(cands[id], id);
+    charge(alt);
     const double g_alt = global_score(alt, vhat, v.median_icd, a, b, nullptr);
     if (g_alt > g) {
       cur = alt;

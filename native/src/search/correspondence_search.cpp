@@ -51,6 +51,7 @@ namespace {
 struct Searcher {
   detail::SearchContext ctx;
   SearchResult res;
+  long long test_work = 0;  // pair-test work units (SearchOptions::max_work); ICD terms come on top
   std::vector<int> order;
   int best = 0;
   // Max-heap on ICD keeps the best `max_candidates` leaves.
@@ -112,6 +113,8 @@ struct Searcher {
   std::uint64_t bit(int q) const { return static_targets.empty() ? 0 : std::uint64_t{1} << q; }
 
   bool passes(int p, int q) {
+    const long long k = static_cast<long long>(ctx.matched.size());
+    test_work += 1 + k * (k + 1) / 2;
     const int t = first_failure(p, q);
     if (t >= 0) ++res.stats.pruned[t];
     return t < 0;
@@ -206,6 +209,11 @@ struct Searcher {
       res.stats.budget_hit = true;
       return;
     }
+    res.stats.work = test_work + res.stats.icd_terms;
+    if (res.stats.work >= ctx.opt.max_work) {
+      res.stats.budget_hit = res.stats.work_budget_hit = true;
+      return;
+    }
     ++res.stats.visited;
     const int m = static_cast<int>(order.size());
     if (level == m) {
@@ -292,6 +300,7 @@ void validate_options(const SearchOptions& o) {
   check_option("orientation_confidence", o.orientation_confidence, 0, 1);
   check_option("spatial_references", o.spatial_references, 0, 1000);
   check_option("max_tree_nodes", static_cast<double>(o.max_tree_nodes), 1, 1e12);
+  check_option("max_work", static_cast<double>(o.max_work), 1, 1e15);
   check_option("max_candidates", o.max_candidates, 1, 1e7);
   check_option("null_slack", o.null_slack, 0, 1000);
   check_option("min_matches", o.min_matches, 0, 1000);

@@ -369,6 +369,23 @@ TriangleMesh make_octopus(int legs, const ShapeOptions& opts) {
   return mesh_from_primitives(octopus_primitives(legs), opts);
 }
 
+std::vector<Primitive> hedgehog_primitives(int spikes) {
+  require(spikes >= 4 && spikes <= 120, "make_hedgehog: spikes must be in [4, 120], got " + std::to_string(spikes));
+  std::vector<Primitive> p;
+  p.push_back(Primitive::sphere({0, 0, 0}, 0.3));
+  const double golden = kPi * (3.0 - std::sqrt(5.0));
+  for (int i = 0; i < spikes; ++i) {
+    const double z = 1.0 - 2.0 * (i + 0.5) / spikes, r = std::sqrt(std::max(0.0, 1.0 - z * z));
+    const Eigen::Vector3d u(r * std::cos(golden * i), r * std::sin(golden * i), z);
+    p.push_back(Primitive::capsule(0.25 * u, 0.65 * u, 0.045, 0.025));
+  }
+  return p;
+}
+
+TriangleMesh make_hedgehog(int spikes, const ShapeOptions& opts) {
+  return mesh_from_primitives(hedgehog_primitives(spikes), opts);
+}
+
 TriangleMesh make_stick(double length, double radius, const ShapeOptions& opts) {
   require(positive_finite(length) && positive_finite(radius) && 2.0 * radius < length,
           "make_stick: need 0 < 2·radius < length");

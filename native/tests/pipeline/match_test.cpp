@@ -95,7 +95,12 @@ TEST(MatchTest, shapes_without_common_structure_give_a_valid_result) {
   const PreparedShape stick = prepare_shape(make_stick(), o.prepare);
   const PreparedShape torus = prepare_shape(make_torus(), o.prepare);
   const MatchResult r = match_prepared(stick, torus, o);
-  if (r.matches.empty()) EXPECT_FALSE(r.reason.empty());
+  // Two ends against the torus's single feature: no pair of matches is possible (a candidate
+  // needs `min_matches` = 2), so the result is empty and says why.
+  ASSERT_EQ(stick.n_features(), 2);
+  ASSERT_EQ(torus.n_features(), 1);
+  EXPECT_TRUE(r.matches.empty());
+  EXPECT_EQ(r.reason, "no candidate correspondence survived the pruning tests");
   const auto j = nlohmann::json::parse(match_to_json(stick, torus, r, "stick", "torus", "thesis"));
   EXPECT_EQ(j["format"], "symcorr.match/1");
   EXPECT_TRUE(j["matches"].is_array());

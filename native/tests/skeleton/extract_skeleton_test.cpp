@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <memory>
 
 #include "skeleton_test_util.h"
@@ -154,6 +156,29 @@ TEST(ExtractSkeletonTest, tiny_component_is_absorbed) {
   EXPECT_EQ(r.components[1].proxy, "absorbed");
   expect_complete_vertex_map(r.skeleton, m);
   EXPECT_EQ(count_kind(r.skeleton, NodeKind::End), 5);
+  // Dropping it is reported.
+  ASSERT_FALSE(r.messages.empty());
+  EXPECT_TRUE(std::any_of(r.messages.begin(), r.messages.end(),
+                          [](const std::string& m) { return m.find("1 of 2 mesh components") != std::string::npos; }));
+}
+
+TEST(ExtractSkeletonTest, equal_pieces_are_all_skeletonized) {
+  // Debris is judged against the largest component: six equal spheres (each 1/6 of the area)
+  // keep six skeletons, joined into one.
+  std::vector<TriangleMesh> pieces;
+  for (int i = 0; i < 6; ++i) {
+    TriangleMesh s = make_icosphere(3, 0.2);
+    for (int v = 0; v < s.n_vertices(); ++v) s.V(v, 0) += 0.6 * i;
+    pieces.push_back(s);
+  }
+  const TriangleMesh m = merge_meshes(pieces);
+  const SkeletonResult r = extract_skeleton(m);
+  ASSERT_EQ(r.components.size(), 6u);
+  for (const auto& c : r.components) {
+    EXPECT_NE(c.proxy, "absorbed");
+    EXPECT_GT(c.nodes, 0);
+  }
+  expect_complete_vertex_map(r.skeleton, m);
 }
 
 TEST(ExtractSkeletonTest, nonmanifold_input_goes_through_the_level_set) {
@@ -190,13 +215,21 @@ TEST(ExtractSkeletonTest, invalid_mesh_throws_invalid_input) {
 
 TEST(ExtractSkeletonTest, reports_stage_timings) {
   const SkeletonResult r = extract_skeleton(make_limbed_body(3));
-  for (const char* stage : {"validate", "proxy", "decimate", "contract", "cleanup", "join"})
-    EXPECT_GT(r.timings.get(stage) + (std::string(stage) == "proxy" ? 1.0 : 0.0), 0.0) << stage;
+  // Every stage has an entry (a direct proxy may take less than the timer's resolution), and the
+  // contraction, the main cost, a positive one.
+  for (const char* stage : {"validate", "proxy", "decimate", "contract", "cleanup", "join"}) {
+    const bool listed = std::any_of(r.timings.entries.begin(), r.timings.entries.end(),
+                                    [&](const auto& e) { return e.first == stage; });
+    EXPECT_TRUE(listed) << stage;
+    EXPECT_GE(r.timings.get(stage), 0.0) << stage;
+  }
+  EXPECT_GT(r.timings.get("contract"), 0.0);
 }
 
-TEST(ExtractSkeletonTest, flattened_component_gives_result_or_clear_error) {
-  // A closed stick squashed onto a plane (zero volume, every face doubled back):
-  // must not crash; either a skeleton or a symcorr::Error.
+TEST(ExtractSkeletonTest, flattened_component_gives_a_result_and_reports_its_degenerate_faces) {
+  // A closed stick squashed onto a plane (zero volume, every face doubled back) next to a figure:
+  // its degenerate faces are ignored and said so, what is left of it is repaired, and the figure
+  // keeps its skeleton.
   TriangleMesh human = make_humanoid();
   TriangleMesh stick = make_stick(1.2, 0.05);
   for (int i = 0; i < stick.n_vertices(); ++i) {
@@ -204,12 +237,13 @@ TEST(ExtractSkeletonTest, flattened_component_gives_result_or_clear_error) {
     stick.V.row(i) << 1.1, -0.3 + p[1], 0.6 + p[0];
   }
   const TriangleMesh m = merge_meshes({human, stick});
-  try {
-    const SkeletonResult r = extract_skeleton(m);
-    expect_complete_vertex_map(r.skeleton, m);
-  } catch (const Error& e) {
-    SUCCEED() << e.what();
-  }
+  const SkeletonResult r = extract_skeleton(m);
+  expect_complete_vertex_map(r.skeleton, m);
+  ASSERT_GE(r.components.size(), 2u);
+  EXPECT_EQ(r.components[0].proxy, "direct");  // the figure, largest
+  EXPECT_GE(count_kind(r.skeleton, NodeKind::End), 5);
+  EXPECT_TRUE(std::any_of(r.messages.begin(), r.messages.end(),
+                          [](const std::string& s) { return s.find("degenerate face(s) ignored") != std::string::npos; }));
 }
 
 TEST(ExtractSkeletonTest, one_component_reports_progress_within_the_stages) {

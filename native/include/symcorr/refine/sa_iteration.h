@@ -34,9 +34,14 @@ namespace symcorr {
 struct SAOptions {
   int max_iterations = 200;     ///< supplant/attempt rounds; default 200
   double min_vote_share = 0.05; ///< final pairs need at least this share of their row's votes; default 0.05
+  /// Work budget: ICD terms of the global scores evaluated (k⁴ for k pairs). A round costs one
+  /// global score, so 200 rounds of 58 pairs cost 2·10⁹ terms (2.3 s); the iteration stops at
+  /// this budget and says so. Default 3·10⁸.
+  long long max_work = 300000000;
 };
 
-/// \brief Check `options` (rounds in [0, 10⁶], vote share in [0, 1]). \throw InvalidInputError.
+/// \brief Check `options` (rounds in [0, 10⁶], vote share in [0, 1], work budget ≥ 1).
+/// \throw InvalidInputError.
 void validate_options(const SAOptions& options);
 
 /// The final correspondence.
@@ -48,6 +53,8 @@ struct SAResult {
   int iterations = 0;                        ///< supplant/attempt rounds done
   int accepted = 0;                          ///< attempts that improved G
   int initial_paths = 0;                     ///< paths in the initial correspondence
+  long long work = 0;                        ///< ICD terms of the global scores evaluated
+  bool work_budget_hit = false;              ///< stopped by `SAOptions::max_work`
 };
 
 /// \brief SA iteration over the voted candidates (thesis mode).

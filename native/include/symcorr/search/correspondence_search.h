@@ -110,6 +110,13 @@ struct SearchOptions {
   std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true, true}};
                                              ///< per-test switch (index = PruneTest)
   long long max_tree_nodes = 300000;         ///< node budget; the search stops and reports when hit
+  /// Work budget: ICD table look-ups plus the matched pairs the pair tests compare a candidate pair
+  /// with (k(k+1)/2 for a path of k pairs). The node budget does not bound the time when every node
+  /// is expensive (a sphere with 30 alike spikes: 300 000 nodes took 12 s, 3·10⁹ ICD terms); this
+  /// one does, and unlike a time limit it gives the same result on every machine. The search stops
+  /// and reports when it is hit. Default 3·10⁸: 0.7 s at 31 features, 2.9 s at 60 (a larger ICD
+  /// table costs more per term); the harness's largest pair needs about a third of it.
+  long long max_work = 300000000;
   /// Keep at most this many leaves (lowest ICD first). Default 20 000: a shape with a group of
   /// mutually symmetric parts (the eight legs of an octopus) has thousands of equally good leg
   /// permutations, and in a smaller store the leaves that match every leg fall out.
@@ -134,7 +141,9 @@ struct SearchStats {
   std::array<long long, kPruneTestCount> pruned{}; ///< branches cut by each test
   long long leaves = 0;                            ///< complete paths reached
   long long icd_terms = 0;                         ///< ICD table look-up pairs summed (the search's main cost)
-  bool budget_hit = false;                         ///< stopped by `max_tree_nodes`
+  long long work = 0;                              ///< work units spent (see `SearchOptions::max_work`)
+  bool budget_hit = false;                         ///< stopped by `max_tree_nodes` or `max_work`
+  bool work_budget_hit = false;                    ///< stopped by `max_work`
   int best_matches = 0;                            ///< largest match count of a leaf
 };
 

@@ -174,6 +174,15 @@ std::vector<Primitive> octopus_primitives(int legs = 8);
 /// Genus 0. \throw InvalidInputError unless 2 <= legs <= 12.
 TriangleMesh make_octopus(int legs = 8, const ShapeOptions& opts = {});
 
+/// Primitives of `make_hedgehog`.
+std::vector<Primitive> hedgehog_primitives(int spikes = 30);
+/// \brief Hedgehog: a sphere of radius 0.3 at the origin with `spikes` thin tapered spikes
+/// (length 0.35 from the surface) along the points of a Fibonacci sphere. A stress shape for the
+/// search: many ends, all alike, one junction region. Expected skeleton: `spikes` ends (the
+/// contraction may add one or split the junction region). \throw InvalidInputError unless
+/// 4 <= spikes <= 120.
+TriangleMesh make_hedgehog(int spikes = 30, const ShapeOptions& opts = {});
+
 /// \brief Prop: straight stick (capsule) along x centred at the origin.
 /// Expected skeleton: a path with 2 ends, no junction, no loop. Genus 0.
 /// \throw InvalidInputError unless 0 < 2·radius < length.
