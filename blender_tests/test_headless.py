@@ -89,6 +89,18 @@ def test_cli_exit_codes(shape_files, tmp_path):
     r = run_blender(["-P", CLI, "--", "match", str(bad), shape_files["obj"], "--out", str(tmp_path / "x.blend")])
     assert r.returncode == 2 and "nan" in r.stderr.lower()
     assert not (tmp_path / "x.blend").exists()
+    # Outputs in a missing folder are refused before the work, not with a traceback after it.
+    r = run_blender(["-P", CLI, "--", "match", shape_files["obj"], shape_files["off"], "--out",
+                     str(tmp_path / "x.blend"), "--json", str(tmp_path / "missing" / "r.json")])
+    assert r.returncode == 2 and "does not exist" in r.stderr and "Traceback" not in r.stderr
+    assert not (tmp_path / "x.blend").exists()
+    # A truncated file names the line where it ends.
+    cut = tmp_path / "cut.off"
+    text = open(shape_files["off"]).read()
+    cut.write_text(text[: len(text) * 3 // 4])  # a quarter of the face rows missing
+    r = run_blender(["-P", CLI, "--", "match", str(cut), shape_files["obj"], "--out", str(tmp_path / "x.blend")])
+    assert r.returncode == 2 and "line" in r.stderr
+    assert not (tmp_path / "x.blend").exists()
 
 
 def test_install_into_user_scripts_and_enable(tmp_path):

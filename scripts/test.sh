@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Sets up (packages + build) and runs ALL tests: C++ (ctest/GoogleTest),
-# Python (pytest on the binding) and Blender (pytest inside blender -b).
+# Python (pytest on the binding), Blender (pytest inside blender -b), and the
+# parsers under the sanitizers with a 5-second fuzz run per parser.
 # Exits non-zero when any suite fails.
 set -uo pipefail
 cd "$(dirname "$0")/.."
@@ -17,6 +18,9 @@ echo "== Python tests (pytest) =="
 
 echo "== Blender tests (pytest inside blender -b) =="
 blender -b --factory-startup -noaudio -P blender_tests/run.py -- blender_tests || status=1
+
+echo "== Parsers under ASan + UBSan, and a bounded fuzz run (scripts/fuzz.sh) =="
+bash scripts/fuzz.sh 5 || status=1
 
 if [ $status -ne 0 ]; then echo "== SOME TESTS FAILED =="; else echo "== all test suites passed =="; fi
 exit $status

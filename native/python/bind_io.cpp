@@ -19,6 +19,15 @@ std::string path_from(const py::object& path, const char* argument) {
   return s.cast<std::string>();
 }
 
+ProgressCallback progress_from(const py::object& progress) {
+  py::object cb = progress;
+  return [cb](const std::string& stage, double fraction) {
+    py::gil_scoped_acquire acquire;
+    if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    if (!cb.is_none()) cb(stage, fraction);
+  };
+}
+
 void bind_io(py::module_& m) {
   m.def(
       "read_mesh",

@@ -215,13 +215,7 @@ void bind_match(py::module_& m) {
         const TriangleMesh mesh = mesh_from_arrays(V, F);
         MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
         apply_prepare_options(o.prepare, options);
-        if (!progress.is_none()) {
-          py::object cb = progress;
-          o.prepare.progress = [cb](const std::string& stage, double f) {
-            py::gil_scoped_acquire acquire;
-            cb(stage, f);
-          };
-        }
+        o.prepare.progress = progress_from(progress);  // also checks for Ctrl-C
         py::gil_scoped_release release;
         return std::make_shared<PreparedShape>(prepare_shape(mesh, o.prepare, skeleton, name));
       },

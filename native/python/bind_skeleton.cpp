@@ -109,13 +109,7 @@ void bind_skeleton(py::module_& m) {
         opt.mcf.quality_speed_tradeoff = quality;
         opt.mcf.max_iterations = max_iterations;
         opt.canonical_frame = canonical_frame;
-        if (!progress.is_none()) {
-          py::object cb = progress;
-          opt.progress = [cb](const std::string& stage, double f) {
-            py::gil_scoped_acquire acquire;
-            cb(stage, f);
-          };
-        }
+        opt.progress = progress_from(progress);  // also checks for Ctrl-C
         SkeletonResult res;
         {
           py::gil_scoped_release release;

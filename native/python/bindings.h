@@ -8,6 +8,7 @@
 
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/mesh.h"
+#include "symcorr/core/progress.h"
 
 namespace symcorr::python {
 
@@ -20,6 +21,11 @@ TriangleMesh mesh_from_arrays(const py::object& vertices, const py::object& face
 /// A file path given as `str` or any `os.PathLike` (`pathlib.Path`); anything else is a
 /// `TypeError` that names the argument.
 std::string path_from(const py::object& path, const char* argument = "path");
+
+/// The progress callback given to a native stage: checks for a pending signal (Ctrl-C) at every
+/// report — also when `progress` is None — so that KeyboardInterrupt stops the stage, then calls
+/// `progress(stage, fraction)` when it is a callable.
+ProgressCallback progress_from(const py::object& progress);
 
 void bind_core(py::module_& m);
 void bind_io(py::module_& m);

@@ -14,24 +14,26 @@ PolygonSoup parse_obj(std::string_view text) {
   while (!in.at_end()) {
     const std::string_view kw = in.token_on_line();
     if (kw == "v") {
-      const std::string name = " of vertex " + std::to_string(soup.points.size() + 1);
+      const size_t index = soup.points.size() + 1;
+      auto name = [&](const char* axis) { return std::string(axis) + " of vertex " + std::to_string(index); };
       std::array<double, 3> p{};
-      p[0] = in.to_double(in.token_on_line(), "x" + name);
-      p[1] = in.to_double(in.token_on_line(), "y" + name);
-      p[2] = in.to_double(in.token_on_line(), "z" + name);
+      p[0] = in.to_double(in.token_on_line(), [&] { return name("x"); });
+      p[1] = in.to_double(in.token_on_line(), [&] { return name("y"); });
+      p[2] = in.to_double(in.token_on_line(), [&] { return name("z"); });
       soup.points.push_back(p);
     } else if (kw == "f") {
       std::vector<int> poly;
       const long long count = static_cast<long long>(soup.points.size());
       for (std::string_view c = in.token_on_line(); !c.empty(); c = in.token_on_line()) {
         const std::string_view index = c.substr(0, c.find('/'));
-        const std::string what = "corner " + std::to_string(poly.size() + 1) + " of face " +
-                                 std::to_string(soup.polygons.size() + 1);
+        auto what = [&] {
+          return "corner " + std::to_string(poly.size() + 1) + " of face " + std::to_string(soup.polygons.size() + 1);
+        };
         long long v = in.to_integer(index, what, -kMaxElements, kMaxElements);
-        if (v == 0) throw in.error(what + " has index 0 (OBJ indices start at 1)");
+        if (v == 0) throw in.error(what() + " has index 0 (OBJ indices start at 1)");
         if (v < 0) {
           if (-v > count)
-            throw in.error(what + " refers to vertex " + std::to_string(v) + ", but only " + std::to_string(count) +
+            throw in.error(what() + " refers to vertex " + std::to_string(v) + ", but only " + std::to_string(count) +
                            " vertices precede it");
           v = count + v;
         } else {

@@ -53,23 +53,24 @@ PolygonSoup parse_off(std::string_view text) {
                    " follow: the file is truncated or its header is wrong");
   PolygonSoup soup;
   soup.points.resize(static_cast<size_t>(nv));
-  const std::string of_v = " (the header declares " + std::to_string(nv) + " vertices)";
   for (long long i = 0; i < nv; ++i) {
     auto& p = soup.points[static_cast<size_t>(i)];
-    const std::string name = " of vertex " + std::to_string(i);
-    p[0] = in.to_double(in.token(), "x" + name + of_v);
+    auto name = [&](const char* axis) { return std::string(axis) + " of vertex " + std::to_string(i); };
+    p[0] = in.to_double(in.token(), [&] {
+      return name("x") + " (the header declares " + std::to_string(nv) + " vertices)";
+    });
     in.set_line_mode(true);
-    p[1] = in.to_double(in.token_on_line(), "y" + name);
-    p[2] = in.to_double(in.token_on_line(), "z" + name);
+    p[1] = in.to_double(in.token_on_line(), [&] { return name("y"); });
+    p[2] = in.to_double(in.token_on_line(), [&] { return name("z"); });
     in.set_line_mode(false);
     in.skip_line();  // colour, normal or texture values
   }
   soup.polygons.resize(static_cast<size_t>(nf));
-  const std::string of_f = " (the header declares " + std::to_string(nf) + " faces after " + std::to_string(nv) +
-                           " vertices)";
   for (long long f = 0; f < nf; ++f) {
-    const std::string name = " of face " + std::to_string(f);
-    const long long n = in.to_integer(in.token(), "vertex count" + name + of_f, 0, kMaxElements);
+    const long long n = in.to_integer(in.token(), [&] {
+      return "vertex count of face " + std::to_string(f) + " (the header declares " + std::to_string(nf) +
+             " faces after " + std::to_string(nv) + " vertices)";
+    }, 0, kMaxElements);
     if (n < 3) throw in.error("face " + std::to_string(f) + " has " + std::to_string(n) + " vertices (3 or more needed)");
     if (static_cast<size_t>(n) > in.remaining())
       throw in.error("face " + std::to_string(f) + " declares " + std::to_string(n) +
@@ -78,8 +79,9 @@ PolygonSoup parse_off(std::string_view text) {
     poly.resize(static_cast<size_t>(n));
     in.set_line_mode(true);
     for (long long k = 0; k < n; ++k) {
-      const std::string what = "vertex " + std::to_string(k) + name;
-      const long long v = in.to_integer(in.token_on_line(), what, -kMaxElements, kMaxElements);
+      const long long v = in.to_integer(in.token_on_line(), [&] {
+        return "vertex " + std::to_string(k) + " of face " + std::to_string(f);
+      }, -kMaxElements, kMaxElements);
       if (v < 0 || v >= nv)
         throw in.error("face " + std::to_string(f) + " refers to vertex " + std::to_string(v) + ", but the file has " +
                        std::to_string(nv) + " vertices (0 to " + std::to_string(nv - 1) + ")");

@@ -152,7 +152,6 @@ PolygonSoup parse_ply(std::string_view bytes) {
       double per = 0;
       for (const Property& p : e.properties)
         per += format == Format::Ascii ? 2.0 : static_cast<double>(type_size(p.list ? p.count_type : p.type));
-      if (format == Format::Ascii && per == 0) per = 1;
       need += per * static_cast<double>(e.count);
     }
     const double have = static_cast<double>(bytes.size() - body);
@@ -188,24 +187,28 @@ PolygonSoup parse_ply(std::string_view bytes) {
       have_vertices = true;
     }
     if (is_face) soup.polygons.resize(static_cast<size_t>(e.count));
+    if (e.properties.empty()) continue;  // nothing to read, however many the header declares
     for (long long i = 0; i < e.count; ++i) {
       if (format == Format::Ascii) text.skip_space(true);  // blank lines between rows
-      const std::string row = e.name + " " + std::to_string(i) + " (of " + std::to_string(e.count) + ")";
+      // Descriptions are built only for an error message.
+      auto row = [&] { return e.name + " " + std::to_string(i) + " (of " + std::to_string(e.count) + ")"; };
       for (size_t k = 0; k < e.properties.size(); ++k) {
         const Property& p = e.properties[k];
-        const std::string what = "'" + p.name + "' of " + row;
+        auto what = [&] { return "'" + p.name + "' of " + row(); };
         // Scalars and list counts.
-        auto read_value = [&](Type t, const std::string& w) -> double {
+        auto read_value = [&](Type t, const auto& describe) -> double {
           double v = 0;
           if (format == Format::Ascii) {
             const std::string_view tok = text.token_on_line();
-            if (tok.empty()) throw InvalidInputError(where("expected " + w + ", found the end of the " +
-                                                           (text.remaining() == 0 ? "file: truncated" : "line")));
-            v = text.to_double(tok, w);
+            if (tok.empty())
+              throw InvalidInputError(where("expected " + describe() + ", found the end of the " +
+                                            (text.remaining() == 0 ? "file: truncated" : "line")));
+            v = text.to_double(tok, describe);
           } else if (!bin.read(t, v)) {
-            throw InvalidInputError(where(w + " lies past the end of the file: the file is truncated"));
+            throw InvalidInputError(where(describe() + " lies past the end of the file: the file is truncated"));
           }
-          if (!std::isfinite(v)) throw InvalidInputError(where("non-finite number for " + w + " (NaN or infinity)"));
+          if (!std::isfinite(v))
+            throw InvalidInputError(where("non-finite number for " + describe() + " (NaN or infinity)"));
           return v;
         };
         if (!p.list) {
@@ -218,9 +221,9 @@ PolygonSoup parse_ply(std::string_view bytes) {
           }
           continue;
         }
-        const double n = read_value(p.count_type, "the length of " + what);
+        const double n = read_value(p.count_type, [&] { return "the length of " + what(); });
         if (n < 0 || n != std::floor(n) || n * type_size(p.type) > static_cast<double>(bytes.size()))
-          throw InvalidInputError(where("impossible list length " + std::to_string(n) + " for " + what));
+          throw InvalidInputError(where("impossible list length " + std::to_string(n) + " for " + what()));
         const bool keep = is_face && static_cast<int>(k) == ilist;
         std::vector<int>* poly = keep ? &soup.polygons[static_cast<size_t>(i)] : nullptr;
         if (keep) {
@@ -230,7 +233,7 @@ PolygonSoup parse_ply(std::string_view bytes) {
           poly->reserve(static_cast<size_t>(n));
         }
         for (long long j = 0; j < static_cast<long long>(n); ++j) {
-          const double v = read_value(p.type, "item " + std::to_string(j) + " of " + what);
+          const double v = read_value(p.type, [&] { return "item " + std::to_string(j) + " of " + what(); });
           if (!keep) continue;
           if (v != std::floor(v) || v < 0 || v >= static_cast<double>(nv_total))
             throw InvalidInputError(where("face " + std::to_string(i) + " refers to vertex " + std::to_string(v) +
@@ -240,7 +243,7 @@ PolygonSoup parse_ply(std::string_view bytes) {
       }
       if (format == Format::Ascii) {
         if (!text.token_on_line().empty())
-          throw InvalidInputError(where("more values than the header's properties for " + row));
+          throw InvalidInputError(where("more values than the header's properties for " + row()));
         text.skip_line();
       }
     }

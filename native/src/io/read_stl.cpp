@@ -77,21 +77,25 @@ PolygonSoup parse_ascii(std::string_view b) {
         break;
       }
       if (w != "facet") throw in.error("expected 'facet' or 'endsolid', found '" + TextScanner::shorten(w) + "'");
-      const std::string facet = "facet " + std::to_string(soup.polygons.size());
+      const size_t index = soup.polygons.size();
+      auto facet = [&] { return "facet " + std::to_string(index); };
       expect("normal");
-      for (int k = 0; k < 3; ++k) in.to_double(in.token(), "normal of " + facet);
+      for (int k = 0; k < 3; ++k) in.to_double(in.token(), [&] { return "normal of " + facet(); });
       expect("outer");
       expect("loop");
       std::vector<int> poly;
       for (std::string_view v = in.token(); v != "endloop"; v = in.token()) {
-        if (v.empty()) throw in.error("the file ends inside " + facet + ": truncated");
+        if (v.empty()) throw in.error("the file ends inside " + facet() + ": truncated");
         if (v != "vertex") throw in.error("expected 'vertex' or 'endloop', found '" + TextScanner::shorten(v) + "'");
-        const std::string what = "vertex " + std::to_string(poly.size()) + " of " + facet;
-        const double x = in.to_double(in.token(), "x of " + what), y = in.to_double(in.token(), "y of " + what),
-                     z = in.to_double(in.token(), "z of " + what);
+        auto what = [&](const char* axis) {
+          return std::string(axis) + " of vertex " + std::to_string(poly.size()) + " of " + facet();
+        };
+        const double x = in.to_double(in.token(), [&] { return what("x"); });
+        const double y = in.to_double(in.token(), [&] { return what("y"); });
+        const double z = in.to_double(in.token(), [&] { return what("z"); });
         poly.push_back(weld.add(x, y, z));
       }
-      if (poly.size() < 3) throw in.error(facet + " has " + std::to_string(poly.size()) + " vertices (3 needed)");
+      if (poly.size() < 3) throw in.error(facet() + " has " + std::to_string(poly.size()) + " vertices (3 needed)");
       expect("endfacet");
       soup.polygons.push_back(std::move(poly));
     }

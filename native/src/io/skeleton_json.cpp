@@ -67,11 +67,13 @@ double number(const json& v, const std::string& where) {
 
 }  // namespace
 
-Skeleton skeleton_from_json(const std::string& text, SkeletonFileInfo* info) {
+namespace {
+
+Skeleton parse_skeleton(const std::string& text, SkeletonFileInfo* info) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // syntax errors, and numbers out of range (1e999)
     bad(std::string("not valid JSON (") + e.what() + ")");
   }
   if (!j.is_object()) bad("top level must be an object");
@@ -145,6 +147,16 @@ Skeleton skeleton_from_json(const std::string& text, SkeletonFileInfo* info) {
   normalize_skeleton(s);  // keeps the file's radii, recomputes kinds
   validate_skeleton(s);
   return s;
+}
+
+}  // namespace
+
+Skeleton skeleton_from_json(const std::string& text, SkeletonFileInfo* info) {
+  try {
+    return parse_skeleton(text, info);
+  } catch (const json::exception& e) {  // a value of an unexpected type or range deep in the file
+    bad(std::string("unexpected content (") + e.what() + ")");
+  }
 }
 
 void write_skeleton_json(const std::string& path, const Skeleton& skel, const SkeletonFileInfo& info) {

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 #include "symcorr/core/exceptions.h"
 
@@ -82,37 +83,49 @@ class TextScanner {
     return r;
   }
 
-  /// Parse `tok` as a finite double; `what` names the value in the error ("x of vertex 3").
-  double to_double(std::string_view tok, const std::string& what) const {
-    if (tok.empty()) throw error("expected " + what + ", found the end of the " + end_word());
+  /// The description `what` of a value: a string, or a callable that makes one (called only when
+  /// an error is reported, so that the row loops build no strings).
+  template <class What>
+  static std::string describe(const What& what) {
+    if constexpr (std::is_invocable_v<const What&>) return what();
+    else return std::string(what);
+  }
+
+  /// Parse `tok` as a finite double; `what_` names the value in the error ("x of vertex 3").
+  template <class What>
+  double to_double(std::string_view tok, const What& what_) const {
+    auto what = [&] { return describe(what_); };
+    if (tok.empty()) throw error("expected " + what() + ", found the end of the " + end_word());
     std::string_view t = tok;
     if (t.front() == '+') t.remove_prefix(1);
     double v = 0.0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
     if (r.ec == std::errc::result_out_of_range) {
       // from_chars reports underflow to zero as out of range too; only overflow is an error.
-      if (looks_large(t)) throw error(what + " '" + std::string(tok) + "' overflows a double (non-finite number)");
+      if (looks_large(t)) throw error(what() + " '" + std::string(tok) + "' overflows a double (non-finite number)");
       return 0.0;
     }
     if (r.ec != std::errc() || r.ptr != t.data() + t.size())
-      throw error("expected a number for " + what + ", found '" + shorten(tok) + "'");
+      throw error("expected a number for " + what() + ", found '" + shorten(tok) + "'");
     if (!std::isfinite(v))
-      throw error("non-finite number '" + std::string(tok) + "' for " + what + " (NaN or infinity in the mesh data)");
+      throw error("non-finite number '" + shorten(tok) + "' for " + what() + " (NaN or infinity in the mesh data)");
     return v;
   }
 
-  /// Parse `tok` as an integer in [lo, hi].
-  long long to_integer(std::string_view tok, const std::string& what, long long lo, long long hi) const {
-    if (tok.empty()) throw error("expected " + what + ", found the end of the " + end_word());
+  /// Parse `tok` as an integer in [lo, hi] (`what_` as in `to_double`).
+  template <class What>
+  long long to_integer(std::string_view tok, const What& what_, long long lo, long long hi) const {
+    auto what = [&] { return describe(what_); };
+    if (tok.empty()) throw error("expected " + what() + ", found the end of the " + end_word());
     std::string_view t = tok;
     if (t.front() == '+') t.remove_prefix(1);
     long long v = 0;
     const auto r = std::from_chars(t.data(), t.data() + t.size(), v);
     if (r.ec == std::errc::result_out_of_range || (r.ec == std::errc() && (v < lo || v > hi)))
-      throw error(what + " '" + shorten(tok) + "' is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
+      throw error(what() + " '" + shorten(tok) + "' is out of range [" + std::to_string(lo) + ", " + std::to_string(hi) +
                   "]");
     if (r.ec != std::errc() || r.ptr != t.data() + t.size())
-      throw error("expected an integer for " + what + ", found '" + shorten(tok) + "'");
+      throw error("expected an integer for " + what() + ", found '" + shorten(tok) + "'");
     return v;
   }
 

@@ -79,6 +79,12 @@ TEST(SkeletonJsonTest, malformed_content_gives_specific_errors) {
   EXPECT_NE(message(R"({"nodes": [{"id": 1, "position": [0,0,0]}, {"id": 1, "position": [1,0,0]}], "edges": []})")
                 .find("duplicated"),
             std::string::npos);
+  // A number beyond double range makes the JSON library throw its own exception type: reported as
+  // invalid input like every other problem (found by fuzz_skeleton_json).
+  EXPECT_NE(message(R"({"nodes": [{"position": [1e999,0,0]}], "edges": []})").find("not valid JSON"),
+            std::string::npos);
+  EXPECT_NE(message(R"({"nodes": [{"position": [0,0,0], "id": 99999999999999999999}], "edges": []})"),
+            "no error");
   EXPECT_THROW(read_skeleton_json("/nonexistent/skeleton.json"), IOError);
 }
 

@@ -115,7 +115,7 @@ struct SearchOptions {
   /// is expensive (a sphere with 30 alike spikes: 300 000 nodes took 12 s, 3·10⁹ ICD terms); this
   /// one does, and unlike a time limit it gives the same result on every machine. The search stops
   /// and reports when it is hit. Default 3·10⁸: 0.7 s at 31 features, 2.9 s at 60 (a larger ICD
-  /// table costs more per term); the harness's largest pair needs about a third of it.
+  /// table costs more per term); the harness's largest pair (SHREC ant 89 → 91) spends 7.4·10⁷.
   long long max_work = 300000000;
   /// Keep at most this many leaves (lowest ICD first). Default 20 000: a shape with a group of
   /// mutually symmetric parts (the eight legs of an octopus) has thousands of equally good leg
