@@ -76,7 +76,9 @@ std::string match_to_json(const PreparedShape& P, const PreparedShape& Q, const 
   j["stats"] = {{"tree_nodes_visited", r.search.visited}, {"pruned", pruned},     {"leaves", r.search.leaves}, {"icd_terms", r.search.icd_terms}, {"work", r.search.work},
                 {"budget_hit", r.search.budget_hit}, {"work_budget_hit", r.search.work_budget_hit},      {"candidates", r.candidates}, {"electors", r.electors},
                 {"sa_iterations", r.sa.iterations},       {"sa_accepted", r.sa.accepted},
-                {"sa_initial_paths", r.sa.initial_paths}, {"sa_work", r.sa.work}, {"icd", r.sa.icd}};
+                {"sa_initial_paths", r.sa.initial_paths}, {"sa_work", r.sa.work}, {"icd", r.sa.icd},
+                {"orientation_agree", r.orientation_agree}, {"orientation_disagree", r.orientation_disagree},
+                {"sides_undecided", r.sides_undecided}};
   j["messages"] = r.messages;
   json t = json::object();
   for (const auto& e : r.timings.entries) t[e.first] = e.second;

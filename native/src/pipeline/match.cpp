@@ -1,6 +1,7 @@
 #include "symcorr/pipeline/match.h"
 
 #include <algorithm>
+#include <cmath>
 
 #include "symcorr/core/option_checks.h"
 
@@ -35,6 +36,39 @@ MatchOptions MatchOptions::for_mode(MatchMode mode) {
   }
   return o;
 }
+
+namespace {
+
+// `MatchResult::orientation_agree` / `orientation_disagree` / `sides_undecided` of `r.matches`.
+void count_orientation_support(const PreparedShape& P, const PreparedShape& Q, double confidence, MatchResult& r) {
+  if (!P.oriented || !Q.oriented || P.handedness.empty() || Q.handedness.empty()) return;
+  std::vector<std::pair<int, int>> ends;
+  for (const auto& m : r.matches)
+    if (m.source < static_cast<int>(P.orientation_node.size()) && P.orientation_node[m.source] &&
+        m.target < static_cast<int>(Q.orientation_node.size()) && Q.orientation_node[m.target])
+      ends.push_back({m.source, m.target});
+  for (size_t i = 0; i < ends.size(); ++i)
+    for (size_t j = i + 1; j < ends.size(); ++j)
+      for (size_t k = j + 1; k < ends.size(); ++k) {
+        const double hp = P.hand(ends[i].first, ends[j].first, ends[k].first);
+        const double hq = Q.hand(ends[i].second, ends[j].second, ends[k].second);
+        if (std::abs(hp) < confidence || std::abs(hq) < confidence) continue;
+        ++((hp > 0) == (hq > 0) ? r.orientation_agree : r.orientation_disagree);
+      }
+  std::vector<bool> matched(P.n_features(), false);
+  for (const auto& m : r.matches) matched[m.source] = true;
+  bool pair_matched = false;
+  for (int f = 0; f < P.n_features(); ++f)
+    if (matched[f] && f < static_cast<int>(P.partner.size()) && P.partner[f] > f && matched[P.partner[f]])
+      pair_matched = true;
+  r.sides_undecided = pair_matched && r.orientation_agree <= r.orientation_disagree;
+  if (r.sides_undecided)
+    r.messages.push_back("left and right are undecided: " + std::to_string(r.orientation_agree) + " triples of matched "
+                         "ends support the sides, " + std::to_string(r.orientation_disagree) +
+                         " oppose them; the sides may be swapped (check a limb before transferring)");
+}
+
+}  // namespace
 
 MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const MatchOptions& o) {
   validate_options(o);
@@ -79,6 +113,7 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
   }
   for (size_t i = 0; i < r.sa.matches.size(); ++i)
     r.matches.push_back({r.sa.matches[i].first, r.sa.matches[i].second, r.sa.score[i]});
+  count_orientation_support(P, Q, o.search.orientation_confidence, r);
   if (r.matches.empty()) r.reason = "the final selection kept no pair";
   report_progress(o.progress, "search", 1.0);
   return r;

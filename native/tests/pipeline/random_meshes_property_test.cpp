@@ -14,8 +14,9 @@ using namespace symcorr;
 
 namespace {
 
-// A random mesh of one of four kinds: a jittered icosphere, a triangle soup over few vertices, a
-// soup with repeated and degenerate faces, and an icosphere with faces removed (holes).
+// A random mesh of one of five kinds: a jittered icosphere, a triangle soup over few vertices, a
+// soup with repeated faces, an icosphere with faces removed (holes), and a soup of degenerate
+// faces only (which must be an error).
 TriangleMesh random_mesh(std::mt19937& rng, int kind) {
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   if (kind == 0 || kind == 3) {
@@ -38,6 +39,7 @@ TriangleMesh random_mesh(std::mt19937& rng, int kind) {
   for (int f = 0; f < nf; ++f) {
     for (int k = 0; k < 3; ++k) m.F(f, k) = static_cast<int>(rng() % nv);
     if (kind == 2 && f > 0 && rng() % 3 == 0) m.F.row(f) = m.F.row(f - 1);  // repeated faces
+    if (kind == 4) m.F(f, 2) = m.F(f, 1);                                      // degenerate
   }
   m.face_polygon.resize(static_cast<size_t>(nf));
   for (int f = 0; f < nf; ++f) m.face_polygon[static_cast<size_t>(f)] = f;
@@ -50,8 +52,8 @@ TEST(RandomMeshesPropertyTest, every_tiny_mesh_gives_a_result_or_a_symcorr_error
   std::mt19937 rng(20261221);
   const MatchOptions o;
   int results = 0, errors = 0;
-  for (int trial = 0; trial < 24; ++trial) {
-    const TriangleMesh m = random_mesh(rng, trial % 4);
+  for (int trial = 0; trial < 25; ++trial) {
+    const TriangleMesh m = random_mesh(rng, trial % 5);
     try {
       const PreparedShape P = prepare_shape(m, o.prepare);
       const MatchResult r = match_prepared(P, P, o);
@@ -63,7 +65,7 @@ TEST(RandomMeshesPropertyTest, every_tiny_mesh_gives_a_result_or_a_symcorr_error
       ADD_FAILURE() << "trial " << trial << ": not a symcorr::Error: " << e.what();
     }
   }
-  // Both outcomes occur: jittered spheres give results, soups give errors.
+  // Both outcomes occur: jittered spheres give results, degenerate soups errors.
   EXPECT_GT(results, 0);
   EXPECT_GT(errors, 0);
 }

@@ -45,6 +45,14 @@ struct MatchResult {
   StageTimings timings;               ///< per-stage times (ms)
   std::vector<std::string> messages;  ///< notes (budget hit, orientation disabled, ...)
   std::string reason;                 ///< why `matches` is empty, if it is
+  /// Triples of matched end features whose handedness (the orientation test's, confident in both
+  /// shapes) agrees / disagrees between source and target: the support the surface orientation
+  /// gives the result's left/right assignment.
+  int orientation_agree = 0;
+  int orientation_disagree = 0;
+  /// The result matches both features of a symmetric pair but no triple supports its sides: left
+  /// and right were chosen by the ICD alone and may be swapped (a message says so).
+  bool sides_undecided = false;
 };
 
 /// \brief Match prepared shapes (source `P`, target `Q`).
