@@ -39,33 +39,45 @@ MatchOptions MatchOptions::for_mode(MatchMode mode) {
 
 namespace {
 
-// `MatchResult::orientation_agree` / `orientation_disagree` / `sides_undecided` of `r.matches`.
-void count_orientation_support(const PreparedShape& P, const PreparedShape& Q, double confidence, MatchResult& r) {
+// `MatchResult::orientation_agree` / `orientation_disagree` (canonical forms), `root_agree` /
+// `root_disagree` (limbs' roots) and `sides_undecided` of `r.matches`.
+void count_orientation_support(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& so,
+                               MatchResult& r) {
   if (!P.oriented || !Q.oriented || P.handedness.empty() || Q.handedness.empty()) return;
   std::vector<std::pair<int, int>> ends;
   for (const auto& m : r.matches)
     if (m.source < static_cast<int>(P.orientation_node.size()) && P.orientation_node[m.source] &&
         m.target < static_cast<int>(Q.orientation_node.size()) && Q.orientation_node[m.target])
       ends.push_back({m.source, m.target});
-  for (size_t i = 0; i < ends.size(); ++i)
-    for (size_t j = i + 1; j < ends.size(); ++j)
-      for (size_t k = j + 1; k < ends.size(); ++k) {
-        const double hp = P.hand(ends[i].first, ends[j].first, ends[k].first);
-        const double hq = Q.hand(ends[i].second, ends[j].second, ends[k].second);
-        if (std::abs(hp) < confidence || std::abs(hq) < confidence) continue;
-        ++((hp > 0) == (hq > 0) ? r.orientation_agree : r.orientation_disagree);
-      }
+  auto count = [&](bool roots, int& agree, int& disagree) {
+    for (size_t i = 0; i < ends.size(); ++i)
+      for (size_t j = i + 1; j < ends.size(); ++j)
+        for (size_t k = j + 1; k < ends.size(); ++k) {
+          const int a = ends[i].first, b = ends[j].first, c = ends[k].first;
+          const int x = ends[i].second, y = ends[j].second, z = ends[k].second;
+          const double hp = roots ? P.root_hand(a, b, c) : P.hand(a, b, c);
+          const double hq = roots ? Q.root_hand(x, y, z) : Q.hand(x, y, z);
+          if (std::abs(hp) < so.orientation_confidence || std::abs(hq) < so.orientation_confidence) continue;
+          ++((hp > 0) == (hq > 0) ? agree : disagree);
+        }
+  };
+  count(false, r.orientation_agree, r.orientation_disagree);
+  if (!P.root_handedness.empty() && !Q.root_handedness.empty()) count(true, r.root_agree, r.root_disagree);
   std::vector<bool> matched(P.n_features(), false);
   for (const auto& m : r.matches) matched[m.source] = true;
   bool pair_matched = false;
   for (int f = 0; f < P.n_features(); ++f)
     if (matched[f] && f < static_cast<int>(P.partner.size()) && P.partner[f] > f && matched[P.partner[f]])
       pair_matched = true;
+  // The canonical forms are the evidence that holds across poses; the roots decide where they are
+  // silent but are right far less often (docs/engine.md, "Left and right").
   r.sides_undecided = pair_matched && r.orientation_agree <= r.orientation_disagree;
   if (r.sides_undecided)
-    r.messages.push_back("left and right are undecided: " + std::to_string(r.orientation_agree) + " triples of matched "
-                         "ends support the sides, " + std::to_string(r.orientation_disagree) +
-                         " oppose them; the sides may be swapped (check a limb before transferring)");
+    r.messages.push_back("left and right are uncertain: " + std::to_string(r.orientation_agree) +
+                         " triples of matched ends support the sides in the surfaces' canonical forms, " +
+                         std::to_string(r.orientation_disagree) + " oppose them (limbs' roots: " +
+                         std::to_string(r.root_agree) + " / " + std::to_string(r.root_disagree) +
+                         "); the sides may be swapped (check a limb before transferring)");
 }
 
 }  // namespace
@@ -113,7 +125,7 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
   }
   for (size_t i = 0; i < r.sa.matches.size(); ++i)
     r.matches.push_back({r.sa.matches[i].first, r.sa.matches[i].second, r.sa.score[i]});
-  count_orientation_support(P, Q, o.search.orientation_confidence, r);
+  count_orientation_support(P, Q, o.search, r);
   if (r.matches.empty()) r.reason = "the final selection kept no pair";
   report_progress(o.progress, "search", 1.0);
   return r;

@@ -251,22 +251,28 @@ bool test_orientation(const SearchContext& c, int p, int q) {
   if (p >= static_cast<int>(c.P.orientation_node.size()) || q >= static_cast<int>(c.Q.orientation_node.size()))
     return true;  // a shape prepared without orientation frames
   if (!c.P.orientation_node[p] || !c.Q.orientation_node[q]) return true;
-  int agree = 0, disagree = 0;
   const double conf = c.opt.orientation_confidence;
   const int k = static_cast<int>(c.matched.size());
-  const bool roots = c.opt.orientation_roots_when_undecided &&
-                     (!c.P.canonical_form_decided || !c.Q.canonical_form_decided) &&
-                     !c.P.root_handedness.empty() && !c.Q.root_handedness.empty();
-  for (int i = 0; i < k; ++i)
-    for (int j = i + 1; j < k; ++j) {
-      const auto [pi, qi] = c.matched[i];
-      const auto [pj, qj] = c.matched[j];
-      const double hp = roots ? c.P.root_hand(p, pi, pj) : c.P.hand(p, pi, pj);
-      const double hq = roots ? c.Q.root_hand(q, qi, qj) : c.Q.hand(q, qi, qj);
-      if (std::abs(hp) < conf || std::abs(hq) < conf) continue;  // junctions give 0
-      if ((hp > 0) == (hq > 0)) ++agree;
-      else ++disagree;
-    }
+  const bool have_roots = c.opt.orientation_roots_when_undecided && !c.P.root_handedness.empty() &&
+                          !c.Q.root_handedness.empty();
+  int agree = 0, disagree = 0;
+  auto count = [&](bool roots) {
+    for (int i = 0; i < k; ++i)
+      for (int j = i + 1; j < k; ++j) {
+        const auto [pi, qi] = c.matched[i];
+        const auto [pj, qj] = c.matched[j];
+        const double hp = roots ? c.P.root_hand(p, pi, pj) : c.P.hand(p, pi, pj);
+        const double hq = roots ? c.Q.root_hand(q, qi, qj) : c.Q.hand(q, qi, qj);
+        if (std::abs(hp) < conf || std::abs(hq) < conf) continue;  // junctions give 0
+        if ((hp > 0) == (hq > 0)) ++agree;
+        else ++disagree;
+      }
+  };
+  // The canonical forms' handedness; the limbs' roots where a shape's form is undecided or where
+  // no triple of these pairs has a confident handedness in both forms.
+  const bool undecided_form = !c.P.canonical_form_decided || !c.Q.canonical_form_decided;
+  count(have_roots && undecided_form);
+  if (have_roots && !undecided_form && agree == 0 && disagree == 0) count(true);
   // Disagreements may not outnumber agreements.
   return disagree <= agree;
 }

@@ -26,5 +26,5 @@ TEST(OrientationSupportTest, a_shape_against_itself_is_supported_and_silent_tabl
   EXPECT_EQ(u.orientation_agree, 0);
   EXPECT_TRUE(u.sides_undecided);
   EXPECT_TRUE(std::any_of(u.messages.begin(), u.messages.end(),
-                          [](const std::string& m) { return m.find("left and right are undecided") == 0; }));
+                          [](const std::string& m) { return m.find("left and right are uncertain") == 0; }));
 }

@@ -50,8 +50,12 @@ struct MatchResult {
   /// gives the result's left/right assignment.
   int orientation_agree = 0;
   int orientation_disagree = 0;
-  /// The result matches both features of a symmetric pair but no triple supports its sides: left
-  /// and right were chosen by the ICD alone and may be swapped (a message says so).
+  int root_agree = 0;     ///< the same with the limbs' roots' chirality (`PreparedShape::root_handedness`)
+  int root_disagree = 0;  ///< see `root_agree`
+  /// The result matches both features of a symmetric pair and no more canonical-form triples
+  /// support its sides than oppose them: left and right rest on the limbs' roots or on the ICD
+  /// alone and may be swapped (a message says so). On the validation half such results hold half
+  /// of all left/right flips.
   bool sides_undecided = false;
 };
 

@@ -101,11 +101,12 @@ struct SearchOptions {
   /// distortion rejects true pairs.
   double spatial_max_stress = 0.01;
   double orientation_confidence = 0.25;      ///< |n·(g×g)| a triple needs to count in the orientation test; default 0.25
-  /// Orientation test between shapes of which one has an undecided canonical form (where it is
-  /// silent otherwise): compare the chirality of the limbs' roots (`PreparedShape::root_handedness`)
-  /// on both shapes instead. Default on: an ant's thin legs can leave its form undecided (SHREC
-  /// ant 81), and the test would be silent there. Only as a fallback, because a torso's limb roots
-  /// lie nearly in one plane.
+  /// Where the canonical forms say nothing — a shape's form is undecided, or no triple of the pairs
+  /// being tested has a confident handedness in both forms — compare the chirality of the limbs'
+  /// roots (`PreparedShape::root_handedness`) instead. Default on: an ant's thin legs can leave its
+  /// form undecided (SHREC ant 81), and a SHREC human's end triples are all below the confidence;
+  /// the test would be silent there and the sides a coin flip. Only as a fallback, because a
+  /// torso's limb roots lie nearly in one plane.
   bool orientation_roots_when_undecided = true;
   std::array<bool, kPruneTestCount> enabled{{true, true, true, true, true, true, true, true, true, true, true}};
                                              ///< per-test switch (index = PruneTest)
