@@ -182,3 +182,45 @@ def test_transfer_rig_scales_root_motion_to_the_target(addon):
     copies = [a for a in bpy.data.actions if a.name.startswith(f"{action.name}.Big")]
     assert len(copies) == 2 and keeper.animation_data.action in copies
     assert bpy.data.objects["Big.rig"].animation_data.action is not keeper.animation_data.action
+
+
+def _scene_state():
+    """Everything a failed operator might leave behind, comparable with ==."""
+    state = {k: sorted(getattr(bpy.data, k).keys()) for k in ("objects", "meshes", "armatures", "actions",
+                                                                  "materials", "collections")}
+    for o in bpy.data.objects:
+        if o.type == 'MESH':
+            co = np.empty(len(o.data.vertices) * 3)
+            o.data.vertices.foreach_get("co", co)
+            state[o.name] = (sorted(g.name for g in o.vertex_groups), sorted(a.name for a in o.data.attributes),
+                             sorted(m.name for m in o.modifiers), o.parent.name if o.parent else None,
+                             float(co.sum()))
+    return state
+
+
+def test_a_transfer_that_fails_midway_leaves_the_scene_as_it_was(addon, monkeypatch):
+    from symcorr_blender import transfer
+
+    src, tgt, arm = _matched_pair()
+    before = _scene_state()
+
+    def fail(*args, **kwargs):
+        raise RuntimeError("failure injected after the vertex groups were written")
+
+    monkeypatch.setattr(transfer, "transfer_attributes", fail)
+    select([src, tgt], tgt)
+    with pytest.raises(RuntimeError, match="failure injected"):
+        bpy.ops.symcorr.transfer()
+    assert _scene_state() == before
+    # The rig transfer fails after creating the rig and while writing the weights: nothing stays.
+    real = transfer.transfer_vertex_groups
+
+    def fail_after_writing(source, target, vmap):
+        real(source, target, vmap)
+        raise RuntimeError("failure injected in the rig transfer")
+
+    monkeypatch.setattr(transfer, "transfer_vertex_groups", fail_after_writing)
+    with pytest.raises(RuntimeError, match="failure injected in the rig transfer"):
+        bpy.ops.symcorr.transfer_rig()
+    assert _scene_state() == before
+    assert not [o for o in bpy.data.objects if o.get("symcorr_role") == "rig"]

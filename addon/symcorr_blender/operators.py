@@ -107,19 +107,63 @@ class NeedsActive:
         return context.active_object is not None
 
 
+_ROLLBACK_KINDS = ("objects", "armatures", "meshes", "actions", "materials", "collections")
+
+
+def _scene_snapshot():
+    """What an operator may add: data-blocks by kind, and each mesh object's vertex groups,
+    attributes and modifiers (by name)."""
+    ids = {k: set(getattr(bpy.data, k).keys()) for k in _ROLLBACK_KINDS}
+    parts = {}
+    for o in bpy.data.objects:
+        if o.type == 'MESH':
+            parts[o.name] = ({g.name for g in o.vertex_groups}, {a.name for a in o.data.attributes},
+                             {m.name for m in o.modifiers}, o.parent)
+    return ids, parts
+
+
+def _roll_back(snapshot):
+    """Remove everything added since ``snapshot``, so that a failed operator leaves the scene as it
+    was (objects first: they hold the other data-blocks)."""
+    ids, parts = snapshot
+    for kind in _ROLLBACK_KINDS:
+        coll = getattr(bpy.data, kind)
+        for name in [n for n in coll.keys() if n not in ids[kind]]:
+            try:
+                coll.remove(coll[name])
+            except (ReferenceError, RuntimeError):
+                pass
+    for o in bpy.data.objects:
+        if o.name not in parts:
+            continue
+        groups, attrs, mods, parent = parts[o.name]
+        for g in [g for g in o.vertex_groups if g.name not in groups]:
+            o.vertex_groups.remove(g)
+        for name in [a.name for a in o.data.attributes if a.name not in attrs]:
+            o.data.attributes.remove(o.data.attributes[name])
+        for m in [m for m in o.modifiers if m.name not in mods]:
+            o.modifiers.remove(m)
+        if o.parent is not parent:
+            o.parent = parent
+
+
 class GuardedOperator:
-    """Mixin: ``run(context)`` does the work; errors are reported, not raised."""
+    """Mixin: ``run(context)`` does the work; errors are reported, not raised, and whatever the
+    failed run added to the scene is removed again."""
 
     bl_options = {'REGISTER', 'UNDO'}
 
     def execute(self, context):
         settings = context.scene.symcorr
+        snapshot = _scene_snapshot()
         try:
             native.load()
             message = self.run(context)
         except (mesh_data.InputError, native.NativeModuleError) as exc:
+            _roll_back(snapshot)
             return self._fail(settings, str(exc))
         except Exception as exc:  # engine errors (symcorr.Error and subclasses) and anything unexpected
+            _roll_back(snapshot)
             sc = native._module
             if sc is None or not isinstance(exc, sc.Error):
                 traceback.print_exc()

@@ -468,7 +468,7 @@ SkeletonResult extract_skeleton_normalized(const TriangleMesh& mesh, const Skele
   if (opt.cleanup.junction_merge_factor > 0 && opt.cleanup.merge_junctions_after_refinement) {
     // The clean-up judged junction paths by radii from the contraction's vertex map; the refined
     // map gives the branching regions their full radius, which can put two junctions of one
-    // region within the merge distance only now (SHREC octopus 124: link 0.9 × radius).
+    // region within the merge distance only now.
     SkeletonCleanupOptions again;
     again.merge_length_ratio = 0;
     again.spur_length_ratio = 0;
