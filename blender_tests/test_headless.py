@@ -12,12 +12,21 @@ import pytest
 from conftest import ROOT, shape_arrays
 
 CLI = os.path.join(ROOT, "addon", "symcorr_blender", "cli.py")
-BLENDER = bpy.app.binary_path
+BLENDER = bpy.app.binary_path  # empty under the bpy module (Blender as a Python module)
+needs_executable = pytest.mark.skipif(not BLENDER, reason="needs a Blender executable; the bpy module has none")
 
 
 def run_blender(args, env=None, timeout=300):
     cmd = [BLENDER, "-b", "--factory-startup", "-noaudio", *args]
     return subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
+
+
+def run_cli(args, env=None, timeout=300):
+    """The headless entry as pipelines run it: ``blender -b -P cli.py -- …`` in a Blender executable,
+    ``python cli.py …`` with the interpreter that has the bpy module."""
+    if BLENDER:
+        return run_blender(["-P", CLI, "--", *args], env=env, timeout=timeout)
+    return subprocess.run([sys.executable, CLI, *args], capture_output=True, text=True, timeout=timeout, env=env)
 
 
 @pytest.fixture(scope="module")
@@ -40,7 +49,7 @@ def test_cli_match_writes_blend_json_and_render(shape_files, tmp_path):
     out = tmp_path / "result.blend"
     js = tmp_path / "result.json"
     png = tmp_path / "result.png"
-    r = run_blender(["-P", CLI, "--", "match", shape_files["obj"], shape_files["other"], "--out", str(out),
+    r = run_cli(["match", shape_files["obj"], shape_files["other"], "--out", str(out),
                      "--json", str(js), "--render", str(png), "--resolution", "480x270", "--structure"])
     assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
     result = json.loads(js.read_text())
@@ -69,7 +78,7 @@ def test_cli_match_writes_blend_json_and_render(shape_files, tmp_path):
 @pytest.mark.parametrize("ext", ["off", "ply", "stl"])
 def test_cli_reads_every_format(shape_files, tmp_path, ext):
     js = tmp_path / f"r_{ext}.json"
-    r = run_blender(["-P", CLI, "--", "match", shape_files[ext], shape_files["obj"], "--out",
+    r = run_cli(["match", shape_files[ext], shape_files["obj"], "--out",
                      str(tmp_path / f"r_{ext}.blend"), "--json", str(js)])
     assert r.returncode == 0, r.stdout[-2000:] + r.stderr[-2000:]
     result = json.loads(js.read_text())
@@ -79,18 +88,18 @@ def test_cli_reads_every_format(shape_files, tmp_path, ext):
 
 
 def test_cli_exit_codes(shape_files, tmp_path):
-    r = run_blender(["-P", CLI, "--", "match", str(tmp_path / "missing.off"), shape_files["obj"], "--out",
+    r = run_cli(["match", str(tmp_path / "missing.off"), shape_files["obj"], "--out",
                      str(tmp_path / "x.blend")])
     assert r.returncode == 2 and "no such file" in r.stderr
-    r = run_blender(["-P", CLI, "--", "match", shape_files["obj"]])
+    r = run_cli(["match", shape_files["obj"]])
     assert r.returncode == 1 and "usage" in r.stderr
     bad = tmp_path / "nan.off"
     bad.write_text("OFF\n3 1 0\n0 0 0\nnan 1 0\n0 0 1\n3 0 1 2\n")
-    r = run_blender(["-P", CLI, "--", "match", str(bad), shape_files["obj"], "--out", str(tmp_path / "x.blend")])
+    r = run_cli(["match", str(bad), shape_files["obj"], "--out", str(tmp_path / "x.blend")])
     assert r.returncode == 2 and "nan" in r.stderr.lower()
     assert not (tmp_path / "x.blend").exists()
     # Outputs in a missing folder are refused before the work, not with a traceback after it.
-    r = run_blender(["-P", CLI, "--", "match", shape_files["obj"], shape_files["off"], "--out",
+    r = run_cli(["match", shape_files["obj"], shape_files["off"], "--out",
                      str(tmp_path / "x.blend"), "--json", str(tmp_path / "missing" / "r.json")])
     assert r.returncode == 2 and "does not exist" in r.stderr and "Traceback" not in r.stderr
     assert not (tmp_path / "x.blend").exists()
@@ -98,11 +107,12 @@ def test_cli_exit_codes(shape_files, tmp_path):
     cut = tmp_path / "cut.off"
     text = open(shape_files["off"]).read()
     cut.write_text(text[: len(text) * 3 // 4])  # a quarter of the face rows missing
-    r = run_blender(["-P", CLI, "--", "match", str(cut), shape_files["obj"], "--out", str(tmp_path / "x.blend")])
+    r = run_cli(["match", str(cut), shape_files["obj"], "--out", str(tmp_path / "x.blend")])
     assert r.returncode == 2 and "line" in r.stderr
     assert not (tmp_path / "x.blend").exists()
 
 
+@needs_executable
 def test_install_into_user_scripts_and_enable(tmp_path):
     """Install with scripts/install_addon.py into a scratch user-scripts folder, then enable it in a fresh Blender."""
     scripts = tmp_path / "scripts"
@@ -131,6 +141,7 @@ def test_install_into_user_scripts_and_enable(tmp_path):
     assert len(json.loads((tmp_path / "i.json").read_text())["matches"]) >= 6
 
 
+@needs_executable
 def test_zip_is_installable(tmp_path):
     z = tmp_path / "symcorr_blender.zip"
     r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "install_addon.py"), "--zip", str(z)],
@@ -149,6 +160,7 @@ def test_zip_is_installable(tmp_path):
     assert "OPS=True" in r.stdout, r.stdout[-2000:] + r.stderr[-2000:]
 
 
+@needs_executable
 def test_missing_or_foreign_native_module_is_reported(tmp_path):
     """An installed add-on whose module was built for another Python says so; operators report it, no crash."""
     scripts = tmp_path / "scripts"
@@ -175,7 +187,7 @@ def test_missing_or_foreign_native_module_is_reported(tmp_path):
 
 def test_cli_batch_one_source_many_targets(shape_files, tmp_path):
     out = tmp_path / "batch"
-    r = run_blender(["-P", CLI, "--", "batch", shape_files["off"], shape_files["other"], shape_files["obj"],
+    r = run_cli(["batch", shape_files["off"], shape_files["other"], shape_files["obj"],
                      str(tmp_path / "missing.off"), "--out-dir", str(out), "--blend"])
     assert r.returncode == 3, r.stdout[-3000:] + r.stderr[-3000:]  # one target failed, the others ran
     assert "no such file" in r.stderr

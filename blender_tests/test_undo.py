@@ -5,6 +5,7 @@ import shutil
 import subprocess
 
 import bpy
+import pytest
 
 from conftest import ROOT
 
@@ -12,6 +13,7 @@ DATA_CHANGING = ["extract_skeleton", "show_structure", "match_selected", "inspec
                  "import_skeleton", "transfer_rig"]
 
 
+@pytest.mark.skipif(not bpy.app.binary_path, reason="needs a Blender executable with its UI; the bpy module has none")
 def test_undo_restores_the_scene_after_every_operator(tmp_path):
     xvfb = shutil.which("xvfb-run")
     assert xvfb, "xvfb-run is missing: run scripts/setup.sh (package xvfb)"

@@ -3,6 +3,7 @@
 # and configures + builds the project into build/.
 #   SYMCORR_BUILD_TYPE=Debug|Release (default Release)   SYMCORR_SANITIZE=ON|OFF
 #   SYMCORR_SKIP_APT=1 skips the package step (already installed).
+#   SYMCORR_SKIP_BPY=1 skips the bpy virtual environment (build/venv-bpy, scripts/requirements-bpy.txt).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -40,3 +41,18 @@ JOBS="${SYMCORR_JOBS:-$(nproc)}"
 cmake --build build -j "$JOBS" 2>&1 | tee -a build.log | grep -E "error|warning: unused|FAILED|^\[[0-9]+/[0-9]+\] Linking" || true
 test "${PIPESTATUS[0]}" -eq 0 || { echo "[setup] build failed, see build.log"; exit 1; }
 echo "[setup] built: build/bin/symcorr, build/python/symcorr"
+
+# Blender as a Python module (current LTS, pinned) in a virtual environment, for testing the add-on
+# on today's Blender next to Debian's 3.4. Reinstalled when the requirements change.
+if [ "${SYMCORR_SKIP_BPY:-0}" != "1" ]; then
+  VENV=build/venv-bpy
+  if ! cmp -s scripts/requirements-bpy.txt "$VENV/requirements.txt" 2>/dev/null; then
+    echo "[setup] bpy virtual environment: $VENV (scripts/requirements-bpy.txt)"
+    rm -rf "$VENV"
+    /usr/bin/python3 -m venv "$VENV"
+    "$VENV/bin/pip" install -q --no-deps -r scripts/requirements-bpy.txt 2>&1 | grep -v "^WARNING: Location" || true
+    "$VENV/bin/python" -c "import bpy" || { echo "[setup] bpy did not install"; exit 1; }
+    cp scripts/requirements-bpy.txt "$VENV/requirements.txt"
+  fi
+  echo "[setup] bpy $("$VENV/bin/python" -c 'import bpy; print(bpy.app.version_string)') in $VENV"
+fi

@@ -5,6 +5,11 @@
     blender -b --factory-startup -P <addon>/symcorr_blender/cli.py -- batch A B C D --out-dir results/ \
         [--blend] [--render]        # one source against many targets, the source's skeleton extracted once
 
+The same runs under the ``bpy`` module (Blender as a Python module, e.g. the wheel from the Python
+package registry), without ``--``:
+
+    <venv>/bin/python <addon>/symcorr_blender/cli.py match A B --out result.blend
+
 Works from the source tree (``addon/symcorr_blender/cli.py`` finds ``build/python``)
 and from an installed add-on (``lib/`` beside this file). Meshes (OBJ, OFF, PLY, STL)
 are read through the native reader, so vertex ids in the JSON are file vertex ids.
@@ -348,8 +353,22 @@ def main(argv):
     return USAGE_ERROR
 
 
+def _arguments():
+    """The tool's arguments: after ``--`` inside a Blender executable (``blender -b -P cli.py -- …``),
+    all of them under the ``bpy`` module (``python cli.py …``)."""
+    if "--" in sys.argv:
+        return sys.argv[sys.argv.index("--") + 1:]
+    try:
+        import bpy
+
+        in_executable = bool(bpy.app.binary_path)
+    except ImportError:
+        in_executable = False
+    return [] if in_executable else sys.argv[1:]
+
+
 if __name__ == "__main__":
-    argv = sys.argv[sys.argv.index("--") + 1:] if "--" in sys.argv else []
+    argv = _arguments()
     code = main(argv)
     sys.stdout.flush()
     sys.stderr.flush()
