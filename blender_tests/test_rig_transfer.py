@@ -224,3 +224,34 @@ def test_a_transfer_that_fails_midway_leaves_the_scene_as_it_was(addon, monkeypa
         bpy.ops.symcorr.transfer_rig()
     assert _scene_state() == before
     assert not [o for o in bpy.data.objects if o.get("symcorr_role") == "rig"]
+
+
+def test_euler_keys_constraints_and_parenting_carry_over(addon):
+    src, tgt, arm = _matched_pair()
+    # The source rig is keyed in Euler angles and has a constraint aimed at its own bones.
+    pb = arm.pose.bones["arm.L"]
+    pb.rotation_mode = 'XYZ'
+    arm.animation_data_clear()
+    pb.rotation_euler = (0.0, 0.0, 0.0)
+    pb.keyframe_insert("rotation_euler", frame=1)
+    pb.rotation_euler = (0.8, 0.0, 0.0)
+    pb.keyframe_insert("rotation_euler", frame=10)
+    c = arm.pose.bones["leg.L"].constraints.new('COPY_ROTATION')
+    c.target, c.subtarget, c.influence = arm, "spine", 0.5
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
+    rig = bpy.data.objects["Tgt.rig"]
+    assert rig.pose.bones["arm.L"].rotation_mode == 'XYZ'
+    scene = bpy.context.scene
+    scene.frame_set(10)
+    assert abs(rig.pose.bones["arm.L"].rotation_euler.x - 0.8) < 1e-4  # the Euler keys drive the new bone
+    scene.frame_set(1)
+    copied = rig.pose.bones["leg.L"].constraints
+    assert len(copied) == 1 and copied[0].type == 'COPY_ROTATION'
+    assert copied[0].target is rig and copied[0].subtarget == "spine" and abs(copied[0].influence - 0.5) < 1e-6
+    # The target follows its rig.
+    assert tgt.parent is rig
+    before = tgt.matrix_world.translation.copy()
+    rig.location.x += 1.0
+    bpy.context.view_layer.update()
+    assert abs((tgt.matrix_world.translation - before).x - 1.0) < 1e-6

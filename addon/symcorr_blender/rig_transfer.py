@@ -100,6 +100,10 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     name = f"{target.name}.rig"
     old = bpy.data.objects.get(name)
     if old is not None:
+        if target.parent is old:  # keep where the target is when its old rig goes
+            world = target.matrix_world.copy()
+            target.parent = None
+            target.matrix_world = world
         data = old.data
         bpy.data.objects.remove(old, do_unlink=True)
         if data.users == 0:
@@ -134,6 +138,7 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
             o.select_set(True)
         view_layer.objects.active = previous_active
 
+    copy_pose_settings(arm, rig)
     groups = []
     if weights:
         groups = transfer.transfer_vertex_groups(source, target, backward)
@@ -147,4 +152,48 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
         action = arm.animation_data.action
         factor = rig_scale(arm.data.bones, rig.data.bones)
         rig.animation_data.action = scaled_action(action, factor, f"{action.name}.{target.name}")
+        assign_action_slot(rig.animation_data, arm.animation_data)
+    # The target follows its rig: moving the rig moves the mesh (the world transform is kept).
+    world = target.matrix_world.copy()
+    target.parent = rig
+    target.matrix_parent_inverse = rig.matrix_world.inverted()
+    target.matrix_world = world
     return rig, len(bones), groups
+
+
+def assign_action_slot(dst, src):
+    """Blender 4.4+ (slotted actions): an action animates an object only through a slot, and the
+    source rig's slot is named after the source, so Blender does not pick it for the new rig. Use
+    the slot the source rig plays. Earlier versions have no slots: nothing to do."""
+    if not hasattr(dst, "action_slot") or dst.action is None:
+        return
+    wanted = getattr(src, "action_slot", None)
+    slots = list(getattr(dst.action, "slots", []))
+    slot = next((s for s in slots if wanted is not None and s.identifier == wanted.identifier), None)
+    if slot is None and slots:
+        slot = slots[0]
+    if slot is not None and dst.action_slot != slot:
+        dst.action_slot = slot
+
+
+def copy_pose_settings(arm, rig):
+    """Give every bone of ``rig`` the rotation mode and the constraints of the same bone of ``arm``
+    (an action keyed in Euler angles drives Euler channels only; constraints that point at ``arm``
+    point at ``rig``)."""
+    for pb in arm.pose.bones:
+        qb = rig.pose.bones.get(pb.name)
+        if qb is None:
+            continue
+        qb.rotation_mode = pb.rotation_mode
+        for c in pb.constraints:
+            d = qb.constraints.new(c.type)
+            for prop in c.bl_rna.properties:
+                if prop.is_readonly or prop.identifier in {"rna_type", "type"}:
+                    continue
+                try:
+                    setattr(d, prop.identifier, getattr(c, prop.identifier))
+                except (AttributeError, TypeError, ValueError):
+                    pass
+            for attr in ("target", "pole_target"):
+                if getattr(d, attr, None) is arm:
+                    setattr(d, attr, rig)
