@@ -40,7 +40,7 @@ def package_files(build_python):
 def blender_user_addons(blender):
     out = subprocess.run([blender, "-b", "--factory-startup", "-noaudio", "--python-expr",
                           "import bpy; print('ADDONS=' + bpy.utils.user_resource('SCRIPTS', path='addons', create=True))"],
-                         capture_output=True, text=True, check=True).stdout
+                         capture_output=True, text=True, check=True, env=blender_env()).stdout
     for line in out.splitlines():
         if line.startswith("ADDONS="):
             return line[len("ADDONS="):]
@@ -65,10 +65,52 @@ def build_zip(path, files):
     return path
 
 
+def blender_env():
+    """The environment Blender is started in: this script's own interpreter may come first on PATH
+    (pyenv, a virtual environment), and Blender's embedded Python then takes that interpreter's
+    library folders instead of its own and loses numpy. Drop its folder from PATH, and the
+    variables that point Python elsewhere."""
+    env = dict(os.environ)
+    own = os.path.dirname(os.path.realpath(sys.executable))
+    env["PATH"] = os.pathsep.join(d for d in env.get("PATH", "").split(os.pathsep)
+                                  if d and os.path.realpath(d) != own)
+    for var in ("PYTHONHOME", "VIRTUAL_ENV"):
+        env.pop(var, None)
+    return env
+
+
+def check_blender_python(blender, build_python):
+    """What Blender's own Python can import, checked before anything is copied: the native module
+    must match its version and numpy must be importable there (not in the Python running this
+    script). Returns an error message, or None when all is well."""
+    code = ("import sys, importlib.util as u; print('SYMCORR_PY=%d.%d %d %s' % (sys.version_info[0], "
+            "sys.version_info[1], u.find_spec('numpy') is not None, sys.executable))")
+    try:
+        out = subprocess.run([blender, "-b", "--factory-startup", "-noaudio", "--python-expr", code],
+                             capture_output=True, text=True, timeout=120, env=blender_env())
+    except (OSError, subprocess.TimeoutExpired) as exc:
+        return f"cannot run Blender ({blender}): {exc}; give its path with --blender"
+    line = next((l for l in out.stdout.splitlines() if l.startswith("SYMCORR_PY=")), None)
+    if line is None:
+        return f"'{blender}' did not run a Python expression (is it Blender?); give its path with --blender"
+    version, has_numpy, executable = line[len("SYMCORR_PY="):].split(" ", 2)
+    tag = "cpython-" + version.replace(".", "")
+    natives = [f for f in os.listdir(os.path.join(build_python, "symcorr")) if f.startswith("_native")]
+    if natives and not any(tag in f for f in natives):
+        return (f"Blender runs Python {version} but the native module was built for another Python "
+                f"({natives[0]}): rebuild it for Blender's Python (cmake -DPython_EXECUTABLE=<a Python {version}>)")
+    if has_numpy != "1":
+        return (f"Blender's Python ({executable}, {version}) cannot import numpy, which the add-on needs: "
+                f"install it for that Python (Debian's Blender: apt-get install python3-numpy; a Blender "
+                f"from blender.org: '{executable}' -m pip install numpy)")
+    return None
+
+
 def enable(blender):
     code = ("import addon_utils, bpy; m = addon_utils.enable('%s', default_set=True, handle_error=None); "
             "assert m is not None, 'enable failed'; bpy.ops.wm.save_userpref(); print('ENABLED')" % PACKAGE)
-    out = subprocess.run([blender, "-b", "-noaudio", "--python-expr", code], capture_output=True, text=True)
+    out = subprocess.run([blender, "-b", "-noaudio", "--python-expr", code], capture_output=True, text=True,
+                         env=blender_env())
     if "ENABLED" not in out.stdout:
         raise SystemExit("error: enabling failed:\n" + out.stdout[-2000:] + out.stderr[-2000:])
 
@@ -80,11 +122,17 @@ def main(argv=None):
     p.add_argument("--no-enable", action="store_true", help="do not enable the add-on in the user preferences")
     p.add_argument("--blender", default=shutil.which("blender") or "blender")
     p.add_argument("--build", default=os.path.join(ROOT, "build", "python"), help="folder holding symcorr/")
+    p.add_argument("--no-check", action="store_true", help="do not check what Blender's Python can import")
     a = p.parse_args(argv)
     files = package_files(a.build)
     if a.zip:
         print(f"wrote {build_zip(a.zip, files)} ({len(files)} files)")
         return 0
+    if not a.no_check:
+        problem = check_blender_python(a.blender, a.build)
+        if problem:
+            print(f"error: {problem}; nothing was installed", file=sys.stderr)
+            return 2
     target = a.target or blender_user_addons(a.blender)
     dest = install(target, files)
     print(f"installed {len(files)} files into {dest}")
