@@ -451,3 +451,33 @@ def test_selected_skeleton_objects_stand_for_their_meshes(addon):
     select([bpy.data.objects["A.skeleton"], bpy.data.objects["B.skeleton"]], bpy.data.objects["B.skeleton"])
     assert op("match_selected")() == {"FINISHED"}
     assert "A→B links" in bpy.data.objects
+
+
+def test_results_are_kept_by_identity_and_per_ordered_pair(addon):
+    import bpy
+
+    a = add_shape("quadruped", "A")
+    b = add_shape("quadruped", "B", location=(3, 0, 0), voxel=0.035)
+    select([a, b], b)
+    assert op("match_selected")() == {"FINISHED"}
+    forward = json.loads(b["symcorr_match"])
+    # Renaming both objects keeps the match: Draw Links and Transfer still find it.
+    a.name, b.name = "Hero", "Villain"
+    g = a.vertex_groups.new(name="tail")
+    g.add(list(range(40)), 1.0, 'REPLACE')
+    select([a, b], b)
+    assert op("transfer")() == {"FINISHED"}
+    assert "tail" in b.vertex_groups
+    assert op("draw_links")() == {"FINISHED"}
+    links = [o for o in bpy.data.objects if o.get("symcorr_role") == "links"]
+    assert len(links) == 1  # redrawn in place of the old one, not beside it
+    # Matching the other way round keeps both results, one per ordered pair.
+    select([a, b], a)
+    assert op("match_selected")() == {"FINISHED"}
+    from symcorr_blender import links as links_module
+
+    back = links_module.stored_result(b, a)
+    again = links_module.stored_result(a, b)
+    assert back is not None and again is not None
+    assert again["matches"] == forward["matches"]
+    assert len([o for o in bpy.data.objects if o.get("symcorr_role") == "links"]) == 2

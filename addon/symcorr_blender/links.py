@@ -28,8 +28,46 @@ def links_name(source, target):
     return f"{source.name}→{target.name} links"
 
 
+def object_id(obj):
+    """The object's stable identity (custom property ``symcorr_id``, made on first use): results
+    are kept by it, so renaming an object keeps its matches. A duplicated object carries the
+    original's id; it gets a new one here when the id is already taken by another object."""
+    import uuid
+
+    import bpy
+
+    oid = obj.get("symcorr_id")
+    if oid and not any(o is not obj and o.get("symcorr_id") == oid for o in bpy.data.objects):
+        return oid
+    oid = uuid.uuid4().hex
+    obj["symcorr_id"] = oid
+    return oid
+
+
+def pair_key(source, target):
+    """Key of the ordered pair (source, target): one stored result per ordered pair."""
+    return f"{object_id(source)}>{object_id(target)}"
+
+
+def _results(obj):
+    try:
+        d = json.loads(obj.get("symcorr_results", "{}"))
+    except ValueError:
+        return {}
+    return d if isinstance(d, dict) else {}
+
+
 def stored_result(source, target):
     """The stored result of matching ``source`` to ``target`` (dict), or None."""
+    key = pair_key(source, target)
+    for holder in (target, source):
+        text = _results(holder).get(key)
+        if text:
+            try:
+                return json.loads(text)
+            except ValueError:
+                pass
+    # Files saved before results were kept by identity: the latest result, by object names.
     for holder in (target, source):
         text = holder.get("symcorr_match")
         if not text:
@@ -44,20 +82,33 @@ def stored_result(source, target):
 
 
 def store_result(source, target, text):
+    """Keep ``text`` as the result of (source, target) on both objects, beside the results of
+    their other pairs (including the reverse order); ``symcorr_match`` holds the latest one."""
+    key = pair_key(source, target)
     for obj in (source, target):
+        d = _results(obj)
+        d[key] = text
+        obj["symcorr_results"] = json.dumps(d)
         obj["symcorr_match"] = text
-        obj["symcorr_partner"] = target.name if obj is source else source.name
+        partner = target if obj is source else source
+        obj["symcorr_partner"] = partner.name
+        obj["symcorr_partner_id"] = object_id(partner)
 
 
 def find_links_object(source, target):
     import bpy
 
+    key = pair_key(source, target)
+    for o in bpy.data.objects:
+        if o.get("symcorr_role") == "links" and o.get("symcorr_pair") == key:
+            return o
     return bpy.data.objects.get(links_name(source, target))
 
 
 def remove_links(source, target):
-    name = links_name(source, target)
-    display.remove_objects(lambda o: o.name == name or o.get("symcorr_links_of") == name)
+    name, key = links_name(source, target), pair_key(source, target)
+    display.remove_objects(lambda o: o.get("symcorr_pair") == key or o.name == name or
+                           o.get("symcorr_links_of") == name)
 
 
 def follow_objects(obj, source, target, on_source):
@@ -105,6 +156,7 @@ def draw_links(context, source, target, result, labels=False):
     mesh_data.set_edge_attribute(me, "target_feature", [m["target"] for m in matches], 'INT')
     obj["symcorr_source"] = source.name
     obj["symcorr_target"] = target.name
+    obj["symcorr_pair"] = pair_key(source, target)
     obj["symcorr_match"] = json.dumps(result)
     obj.symcorr_links.clear()
     for i, m in enumerate(matches):
@@ -161,4 +213,7 @@ def draw_links(context, source, target, result, labels=False):
             text["symcorr_role"] = "links_display"
             text["symcorr_links_of"] = name
             text.color = colours[i]
+    for child in bpy.data.objects:  # tubes, node spheres, labels: removed with their links object
+        if child.get("symcorr_links_of") == name:
+            child["symcorr_pair"] = obj["symcorr_pair"]
     return obj

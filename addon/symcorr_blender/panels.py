@@ -20,6 +20,12 @@ def _links_object(context):
     if obj.get("symcorr_role") == "links":
         return obj
     if obj.type == 'MESH' and obj.get("symcorr_role") is None:
+        oid = obj.get("symcorr_id")
+        if oid:  # the links object of one of its pairs, by identity (renaming keeps it)
+            for o in bpy.data.objects:
+                pair = o.get("symcorr_pair", "") if o.get("symcorr_role") == "links" else ""
+                if oid in pair.split(">"):
+                    return o
         partner = obj.get("symcorr_partner")
         for name in (f"{partner}→{obj.name} links", f"{obj.name}→{partner} links"):
             if partner and name in bpy.data.objects:
