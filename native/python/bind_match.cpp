@@ -304,6 +304,7 @@ void bind_match(py::module_& m) {
          long long max_tree_nodes, const std::vector<std::string>& disable, const py::dict& tolerances) {
         MatchOptions o = options_from(mode, partial, orientation, true, true, max_tree_nodes, disable);
         apply_tolerances(o, tolerances);
+        o.progress = progress_from(py::none());  // Ctrl-C stops the search and the SA iteration
         std::string text;
         {
           py::gil_scoped_release release;

@@ -87,6 +87,7 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
   MatchResult r;
   if (!P.oriented || !Q.oriented) r.messages.push_back("orientation test skipped: a surface is not consistently oriented");
   SearchOptions so = o.search;
+  if (!so.progress) so.progress = o.progress;
   so.mode = o.mode;
   so.min_leaf_ratio = o.voting.min_length_ratio;  // leaves that could not vote are not kept
   {
@@ -117,8 +118,10 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
                                        : "no candidate long enough to vote";
       return r;
     }
-    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, o.sa)
-                                       : greedy_selection(v, *P.ic, *Q.ic, o.sa);
+    SAOptions sa = o.sa;
+    if (!sa.progress) sa.progress = o.progress;
+    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, sa)
+                                       : greedy_selection(v, *P.ic, *Q.ic, sa);
     if (r.sa.work_budget_hit)
       r.messages.push_back("SA iteration stopped at its work budget (" + std::to_string(o.sa.max_work) +
                            " ICD terms) after " + std::to_string(r.sa.iterations) + " rounds");

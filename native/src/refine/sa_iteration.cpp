@@ -115,6 +115,8 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
   // Supplant / attempt: the untried paths in rank order.
   size_t next = 0;
   for (; r.iterations < o.max_iterations && next < ranked.size() && !r.work_budget_hit; ++r.iterations) {
+    if ((r.iterations & 7) == 0 && o.progress)
+      o.progress("sa_iteration", o.max_iterations > 0 ? double(r.iterations) / o.max_iterations : 1.0);
     // Path contributing least.
     std::vector<double> contrib(cands.size(), 0.0);
     std::set<int> used;

@@ -214,6 +214,9 @@ struct Searcher {
       res.stats.budget_hit = res.stats.work_budget_hit = true;
       return;
     }
+    if ((res.stats.visited & 4095) == 0 && ctx.opt.progress)
+      ctx.opt.progress("search", std::min(1.0, std::max(double(res.stats.visited) / ctx.opt.max_tree_nodes,
+                                                       double(res.stats.work) / ctx.opt.max_work)));
     ++res.stats.visited;
     const int m = static_cast<int>(order.size());
     if (level == m) {

@@ -23,6 +23,8 @@
 #include <utility>
 #include <vector>
 
+#include "symcorr/core/progress.h"
+
 #include <Eigen/Core>
 
 #include "symcorr/voting/intersection_configuration.h"
@@ -38,6 +40,9 @@ struct SAOptions {
   /// global score, so 200 rounds of 58 pairs cost 2·10⁹ terms (2.3 s); the iteration stops at
   /// this budget and says so. Default 3·10⁸.
   long long max_work = 300000000;
+  /// Called every 8 rounds with ("sa_iteration", rounds done / max_iterations); an exception it
+  /// throws ends the iteration and propagates. Optional.
+  ProgressCallback progress;
 };
 
 /// \brief Check `options` (rounds in [0, 10⁶], vote share in [0, 1], work budget ≥ 1).

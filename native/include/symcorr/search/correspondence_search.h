@@ -19,6 +19,7 @@
 #include <utility>
 #include <vector>
 
+#include "symcorr/core/progress.h"
 #include "symcorr/prepared/prepared_shape.h"
 
 namespace symcorr {
@@ -118,6 +119,10 @@ struct SearchOptions {
   /// and reports when it is hit. Default 3·10⁸: 0.7 s at 31 features, 2.9 s at 60 (a larger ICD
   /// table costs more per term); the harness's largest pair (SHREC ant 89 → 91) spends 7.4·10⁷.
   long long max_work = 300000000;
+  /// Called every 4096 tree nodes with ("search", fraction of the node or work budget spent,
+  /// whichever is larger). An exception it throws ends the search and propagates (the Python
+  /// binding raises KeyboardInterrupt this way on Ctrl-C). Optional.
+  ProgressCallback progress;
   /// Keep at most this many leaves (lowest ICD first). Default 20 000: a shape with a group of
   /// mutually symmetric parts (the eight legs of an octopus) has thousands of equally good leg
   /// permutations, and in a smaller store the leaves that match every leg fall out.
