@@ -19,14 +19,20 @@ bool has_message(const MatchResult& r, const std::string& part) {
                      [&](const std::string& m) { return m.find(part) != std::string::npos; });
 }
 
+// The humanoid matched to itself with the defaults: within both budgets.
+const MatchResult& unbounded_match() {
+  static const MatchResult r = match_prepared(test::prepared_humanoid(), test::prepared_humanoid(), MatchOptions{});
+  return r;
+}
+
 }  // namespace
 
 TEST(BoundedWorkTest, the_search_stops_at_its_work_budget_and_says_so) {
   const PreparedShape& P = test::prepared_humanoid();
-  MatchOptions o;
-  const MatchResult full = match_prepared(P, P, o);
+  const MatchResult& full = unbounded_match();
   ASSERT_FALSE(full.search.budget_hit);
   ASSERT_GT(full.search.work, 1000);
+  MatchOptions o;
   o.search.max_work = full.search.work / 4;
   const MatchResult cut = match_prepared(P, P, o);
   EXPECT_TRUE(cut.search.work_budget_hit);
@@ -40,10 +46,10 @@ TEST(BoundedWorkTest, the_search_stops_at_its_work_budget_and_says_so) {
 
 TEST(BoundedWorkTest, the_sa_iteration_stops_at_its_work_budget_and_says_so) {
   const PreparedShape& P = test::prepared_humanoid();
-  MatchOptions o;
-  const MatchResult full = match_prepared(P, P, o);
+  const MatchResult& full = unbounded_match();
   ASSERT_FALSE(full.sa.work_budget_hit);
   ASSERT_GT(full.sa.work, 0);
+  MatchOptions o;
   o.sa.max_work = 1;
   const MatchResult cut = match_prepared(P, P, o);
   EXPECT_TRUE(cut.sa.work_budget_hit);
