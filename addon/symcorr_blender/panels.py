@@ -21,15 +21,19 @@ def _links_object(context):
         return obj
     if obj.type == 'MESH' and obj.get("symcorr_role") is None:
         oid = obj.get("symcorr_id")
-        if oid:  # the links object of one of its pairs, by identity (renaming keeps it)
-            for o in bpy.data.objects:
-                pair = o.get("symcorr_pair", "") if o.get("symcorr_role") == "links" else ""
-                if oid in pair.split(">"):
-                    return o
+
+        def of_obj(o):  # drawn for one of this object's pairs (by identity: renaming keeps it)
+            return not oid or oid in o.get("symcorr_pair", "").split(">")
+
+        # By name first (a dictionary look-up on every redraw); the scan only after a rename.
         partner = obj.get("symcorr_partner")
         for name in (f"{partner}→{obj.name} links", f"{obj.name}→{partner} links"):
-            if partner and name in bpy.data.objects:
+            if partner and name in bpy.data.objects and of_obj(bpy.data.objects[name]):
                 return bpy.data.objects[name]
+        if oid:
+            for o in bpy.data.objects:
+                if o.get("symcorr_role") == "links" and of_obj(o):
+                    return o
     return None
 
 

@@ -53,12 +53,10 @@ void count_orientation_support(const PreparedShape& P, const PreparedShape& Q, c
     for (size_t i = 0; i < ends.size(); ++i)
       for (size_t j = i + 1; j < ends.size(); ++j)
         for (size_t k = j + 1; k < ends.size(); ++k) {
-          const int a = ends[i].first, b = ends[j].first, c = ends[k].first;
-          const int x = ends[i].second, y = ends[j].second, z = ends[k].second;
-          const double hp = roots ? P.root_hand(a, b, c) : P.hand(a, b, c);
-          const double hq = roots ? Q.root_hand(x, y, z) : Q.hand(x, y, z);
-          if (std::abs(hp) < so.orientation_confidence || std::abs(hq) < so.orientation_confidence) continue;
-          ++((hp > 0) == (hq > 0) ? agree : disagree);
+          const int vote = triple_vote(P, Q, roots, ends[i].first, ends[j].first, ends[k].first, ends[i].second,
+                                       ends[j].second, ends[k].second, so.orientation_confidence);
+          agree += vote > 0;
+          disagree += vote < 0;
         }
   };
   count(false, r.orientation_agree, r.orientation_disagree);

@@ -261,11 +261,9 @@ bool test_orientation(const SearchContext& c, int p, int q) {
       for (int j = i + 1; j < k; ++j) {
         const auto [pi, qi] = c.matched[i];
         const auto [pj, qj] = c.matched[j];
-        const double hp = roots ? c.P.root_hand(p, pi, pj) : c.P.hand(p, pi, pj);
-        const double hq = roots ? c.Q.root_hand(q, qi, qj) : c.Q.hand(q, qi, qj);
-        if (std::abs(hp) < conf || std::abs(hq) < conf) continue;  // junctions give 0
-        if ((hp > 0) == (hq > 0)) ++agree;
-        else ++disagree;
+        const int vote = triple_vote(c.P, c.Q, roots, p, pi, pj, q, qi, qj, conf);  // junctions give 0
+        agree += vote > 0;
+        disagree += vote < 0;
       }
   };
   // The canonical forms' handedness; the limbs' roots where a shape's form is undecided or where

@@ -11,6 +11,7 @@
 
 #include <memory>
 #include <string>
+#include <cmath>
 #include <vector>
 
 #include "symcorr/core/mesh.h"
@@ -74,5 +75,18 @@ struct PreparedShape {
     return root_handedness[(static_cast<size_t>(a) * m + b) * m + c];
   }
 };
+
+/// \brief Vote of one matched triple on the sides of a correspondence: +1 when the handedness of
+/// feature triple (a, b, c) of `P` and of (x, y, z) of `Q` agree, −1 when they disagree, 0 when
+/// either is below `confidence` in magnitude. `roots`: the limbs' roots' chirality
+/// (`root_handedness`) instead of the canonical forms'. Shared by the orientation test and the
+/// result's orientation support.
+inline int triple_vote(const PreparedShape& P, const PreparedShape& Q, bool roots, int a, int b, int c, int x, int y,
+                       int z, double confidence) {
+  const double hp = roots ? P.root_hand(a, b, c) : P.hand(a, b, c);
+  const double hq = roots ? Q.root_hand(x, y, z) : Q.hand(x, y, z);
+  if (!(std::abs(hp) >= confidence) || !(std::abs(hq) >= confidence)) return 0;
+  return (hp > 0) == (hq > 0) ? 1 : -1;
+}
 
 }  // namespace symcorr
