@@ -8,7 +8,8 @@ target_include_directories(symcorr_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/inclu
 target_link_libraries(symcorr_core
   PUBLIC Eigen3::Eigen
   PRIVATE OpenMeshCore OpenMeshTools CGAL::CGAL OpenVDB::openvdb nlohmann_json::nlohmann_json Threads::Threads)
-target_compile_definitions(symcorr_core PRIVATE _USE_MATH_DEFINES CGAL_EIGEN3_ENABLED)
+target_compile_definitions(symcorr_core PRIVATE _USE_MATH_DEFINES CGAL_EIGEN3_ENABLED
+                           SYMCORR_VERSION_STRING="${PROJECT_VERSION}")
 target_compile_options(symcorr_core PRIVATE -Wall -Wextra -Wno-unused-parameter -Wno-deprecated-declarations)
 
 # Command-line tool: build/bin/symcorr

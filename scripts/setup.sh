@@ -16,6 +16,7 @@ PACKAGES=(
   python3 python3-dev pybind11-dev python3-pybind11 python3-numpy python3-pytest
   blender xvfb python3-matplotlib libcgal-demo
   clang libclang-rt-14-dev
+  python3-distributed
 )
 
 if [ "${SYMCORR_SKIP_APT:-0}" != "1" ]; then

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <atomic>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -29,7 +30,10 @@ void check_output_path(const std::string& path) {
 
 AtomicFileWriter::AtomicFileWriter(std::string path) : path_(std::move(path)) {
   check_output_path(path_);
-  temp_ = path_ + ".part-" + std::to_string(static_cast<long long>(::getpid()));
+  // Unique per process and per writer: threads of one process (a Dask worker) may write the same
+  // path at once, and each must rename its own complete file.
+  static std::atomic<long long> counter{0};
+  temp_ = path_ + ".part-" + std::to_string(static_cast<long long>(::getpid())) + "-" + std::to_string(counter++);
   os_.open(temp_, std::ios::binary | std::ios::trunc);
   if (!os_) throw IOError("cannot write '" + path_ + "': cannot create '" + temp_ + "' (" + std::strerror(errno) + ")");
 }

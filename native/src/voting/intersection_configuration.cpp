@@ -496,4 +496,36 @@ double icd_increment(const IntersectionConfiguration& source, const Intersection
   return total;
 }
 
+IntersectionConfiguration::Parts IntersectionConfiguration::parts() const {
+  Parts p;
+  p.options = opts_;
+  p.points = m_;
+  p.samples = n_samples_;
+  p.area = area_;
+  p.sigma = sigma_;
+  p.pair_distances = pair_dist_;
+  p.table = table_;
+  return p;
+}
+
+IntersectionConfiguration IntersectionConfiguration::restore(Parts p) {
+  if (p.points < 0 || p.points > 64) fail("stored table: point count out of range");
+  const size_t pairs = static_cast<size_t>(p.points) * (p.points + 1) / 2;
+  if (p.pair_distances.size() != pairs) fail("stored table: wrong number of point distances");
+  if (p.table.size() != pairs * (pairs + 1) / 2) fail("stored table: wrong number of entries");
+  if (!(std::isfinite(p.area) && p.area > 0.0) || !(std::isfinite(p.sigma) && p.sigma > 0.0) || p.samples < 0)
+    fail("stored table: bad area, sigma or sample count");
+  for (double v : p.table)
+    if (!(v >= 0.0)) fail("stored table: an entry is negative or NaN");
+  IntersectionConfiguration ic;
+  ic.opts_ = p.options;
+  ic.m_ = p.points;
+  ic.n_samples_ = p.samples;
+  ic.area_ = p.area;
+  ic.sigma_ = p.sigma;
+  ic.pair_dist_ = std::move(p.pair_distances);
+  ic.table_ = std::move(p.table);
+  return ic;
+}
+
 }  // namespace symcorr

@@ -150,6 +150,20 @@ class IntersectionConfiguration {
   /// Packed table (see the file comment), P(P+1)/2 entries.
   const std::vector<double>& table() const { return table_; }
 
+  /// The table's whole state, for storing it (the prepared-shape cache) and `restore`.
+  struct Parts {
+    ICOptions options;
+    int points = 0;                      ///< m
+    int samples = 0;                     ///< quadrature samples used
+    double area = 0.0, sigma = 0.0;      ///< A and σ (mesh units)
+    std::vector<double> pair_distances;  ///< m(m+1)/2 normalized point distances
+    std::vector<double> table;           ///< P(P+1)/2 entries, P = m(m+1)/2
+  };
+  Parts parts() const;
+  /// \brief The table `parts` was taken from. \throw InvalidInputError when the sizes do not fit
+  /// together or a value is not finite where it must be.
+  static IntersectionConfiguration restore(Parts parts);
+
   /// Index of the unordered pair {i,j}: max(i,j)(max(i,j)+1)/2 + min(i,j).
   static int pair_index(int i, int j) {
     const int lo = i < j ? i : j, hi = i < j ? j : i;
@@ -162,6 +176,7 @@ class IntersectionConfiguration {
   }
 
  private:
+  IntersectionConfiguration() = default;
   ICOptions opts_;
   int m_ = 0;
   int n_samples_ = 0;
