@@ -11,6 +11,7 @@
 #include <sstream>
 
 #include "symcorr/core/exceptions.h"
+#include "symcorr/io/read_mesh.h"
 
 namespace symcorr::cli {
 
@@ -92,31 +93,105 @@ std::string format_timings(const StageTimings& t) {
   return os.str();
 }
 
+ErrorReport classify_exception(std::exception_ptr error) {
+  try {
+    std::rethrow_exception(error);
+  } catch (const UsageError& e) {
+    return {kUsage, e.what()};
+  } catch (const InvalidInputError& e) {
+    return {kBadInput, std::string("invalid input: ") + e.what()};
+  } catch (const IOError& e) {
+    return {kBadInput, e.what()};
+  } catch (const TopologyError& e) {
+    return {kProcessing, std::string("topology problem: ") + e.what()};
+  } catch (const SolverError& e) {
+    return {kProcessing, std::string("solver failure: ") + e.what()};
+  } catch (const std::bad_alloc&) {
+    return {kProcessing, "out of memory"};
+  } catch (const std::exception& e) {
+    return {kInternal, std::string("internal error: ") + e.what()};
+  } catch (...) {
+    return {kInternal, "internal error"};
+  }
+}
+
 int run_guarded(const std::string& command, const std::function<int()>& body) {
   try {
     return body();
-  } catch (const UsageError& e) {
-    std::cerr << "symcorr " << command << ": " << e.what() << " (see symcorr " << command << " --help)\n";
-    return kUsage;
-  } catch (const InvalidInputError& e) {
-    std::cerr << "symcorr " << command << ": invalid input: " << e.what() << "\n";
-    return kBadInput;
-  } catch (const IOError& e) {
-    std::cerr << "symcorr " << command << ": " << e.what() << "\n";
-    return kBadInput;
-  } catch (const TopologyError& e) {
-    std::cerr << "symcorr " << command << ": topology problem: " << e.what() << "\n";
-    return kProcessing;
-  } catch (const SolverError& e) {
-    std::cerr << "symcorr " << command << ": solver failure: " << e.what() << "\n";
-    return kProcessing;
-  } catch (const std::bad_alloc&) {
-    std::cerr << "symcorr " << command << ": out of memory\n";
-    return kProcessing;
-  } catch (const std::exception& e) {
-    std::cerr << "symcorr " << command << ": internal error: " << e.what() << "\n";
-    return kInternal;
+  } catch (...) {
+    const ErrorReport r = classify_exception(std::current_exception());
+    std::cerr << "symcorr " << command << ": " << r.message;
+    if (r.code == kUsage) std::cerr << " (see symcorr " << command << " --help)";
+    std::cerr << "\n";
+    return r.code;
   }
+}
+
+PreparedShape prepare_file(const std::string& path, const PrepareOptions& options, const Skeleton* skeleton,
+                           const PreparedShapeCache* cache, bool* from_cache) {
+  StageTimings read_t;
+  ScopedStageTimer t_read(read_t, "read");
+  const TriangleMesh mesh = read_mesh(path);
+  t_read.stop();
+  if (!cache) {
+    if (from_cache) *from_cache = false;
+    PreparedShape s = prepare_shape(mesh, options, skeleton, path);
+    read_t.merge(s.timings);
+    s.timings = read_t;
+    return s;
+  }
+  std::string note;
+  PreparedShape s = cache->prepare(mesh, options, skeleton, path, from_cache, &note);
+  if (!note.empty()) std::cerr << "[symcorr] " << note << "\n";
+  read_t.merge(s.timings);
+  s.timings = read_t;
+  return s;
+}
+
+const std::vector<std::string>& match_option_values() {
+  static const std::vector<std::string> v = {"--mode", "--disable", "--max-tree-nodes"};
+  return v;
+}
+
+const std::vector<std::string>& match_option_flags() {
+  static const std::vector<std::string> v = {"--no-partial", "--no-orientation", "--no-symmetry", "--no-diagnosis"};
+  return v;
+}
+
+MatchOptions parse_match_options(const Args& args, std::string* mode_name_out) {
+  const std::string mode_name = args.get("--mode", "thesis");
+  MatchMode mode;
+  if (mode_name == "thesis") mode = MatchMode::Thesis;
+  else if (mode_name == "electors") mode = MatchMode::Electors;
+  else throw UsageError("--mode must be thesis or electors");
+  if (mode_name_out) *mode_name_out = mode_name;
+  MatchOptions opt = MatchOptions::for_mode(mode);
+  opt.search.partial = !args.has("--no-partial");
+  if (args.has("--no-orientation")) opt.search.enabled[static_cast<int>(PruneTest::Orientation)] = false;
+  if (args.has("--no-symmetry")) opt.prepare.use_symmetry = false;
+  if (args.has("--no-diagnosis")) opt.prepare.use_diagnosis = false;
+  opt.search.max_tree_nodes = args.get_int("--max-tree-nodes", static_cast<int>(opt.search.max_tree_nodes));
+  if (opt.search.max_tree_nodes <= 0) throw UsageError("--max-tree-nodes must be > 0");
+  if (args.has("--disable")) {
+    std::string list = args.get("--disable") + ",";
+    for (size_t pos = 0, next; (next = list.find(',', pos)) != std::string::npos; pos = next + 1) {
+      const std::string name = list.substr(pos, next - pos);
+      if (name.empty()) continue;
+      bool found = false;
+      for (int t = 0; t < kPruneTestCount; ++t)
+        if (name == prune_test_name(static_cast<PruneTest>(t))) {
+          opt.search.enabled[t] = false;
+          found = true;
+        }
+      if (!found) throw UsageError("unknown test '" + name + "' in --disable");
+    }
+  }
+  return opt;
+}
+
+std::vector<std::string> joined(std::vector<std::string> a, const std::vector<std::string>& b) {
+  a.insert(a.end(), b.begin(), b.end());
+  return a;
 }
 
 std::function<void(const std::string&, double)> stderr_progress() {

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <iomanip>
 #include <iostream>
+#include <memory>
 
 #include "cli_common.h"
 #include "symcorr/io/atomic_file.h"
@@ -23,6 +24,8 @@ const char* kHelp =
     "  -o, --output FILE            result JSON (default: match.json)\n"
     "      --source-skeleton FILE   use this skeleton JSON for SOURCE instead of extracting one\n"
     "      --target-skeleton FILE   same for TARGET\n"
+    "      --cache DIR              read prepared shapes from DIR and store new ones there\n"
+    "                               (see symcorr prepare; created when missing)\n"
     "      --mode thesis|electors   method (default thesis; electors = Au et al. 2010 baseline)\n"
     "      --no-partial             every feature must be matched\n"
     "      --no-orientation         disable the left/right orientation test\n"
@@ -42,41 +45,16 @@ const char* kHelp =
 int cmd_match(int argc, char** argv) {
   return run_guarded("match", [&]() -> int {
     Args args(argc, argv, 2,
-              {"-o", "--output", "--source-skeleton", "--target-skeleton", "--mode", "--disable", "--max-tree-nodes",
-               "--check-pairs"},
-              {"-h", "--help", "--explain", "-v", "--verbose", "--no-partial", "--no-orientation", "--no-symmetry",
-               "--no-diagnosis"});
+              joined({"-o", "--output", "--source-skeleton", "--target-skeleton", "--check-pairs", "--cache"},
+                     match_option_values()),
+              joined({"-h", "--help", "--explain", "-v", "--verbose"}, match_option_flags()));
     if (args.has("-h") || args.has("--help")) {
       std::cout << kHelp;
       return kOk;
     }
     if (args.positional().size() != 2) throw UsageError("expected SOURCE and TARGET meshes");
-    const std::string mode_name = args.get("--mode", "thesis");
-    MatchMode mode;
-    if (mode_name == "thesis") mode = MatchMode::Thesis;
-    else if (mode_name == "electors") mode = MatchMode::Electors;
-    else throw UsageError("--mode must be thesis or electors");
-    MatchOptions opt = MatchOptions::for_mode(mode);
-    opt.search.partial = !args.has("--no-partial");
-    if (args.has("--no-orientation")) opt.search.enabled[static_cast<int>(PruneTest::Orientation)] = false;
-    if (args.has("--no-symmetry")) opt.prepare.use_symmetry = false;
-    if (args.has("--no-diagnosis")) opt.prepare.use_diagnosis = false;
-    opt.search.max_tree_nodes = args.get_int("--max-tree-nodes", static_cast<int>(opt.search.max_tree_nodes));
-    if (opt.search.max_tree_nodes <= 0) throw UsageError("--max-tree-nodes must be > 0");
-    if (args.has("--disable")) {
-      std::string list = args.get("--disable") + ",";
-      for (size_t pos = 0, next; (next = list.find(',', pos)) != std::string::npos; pos = next + 1) {
-        const std::string name = list.substr(pos, next - pos);
-        if (name.empty()) continue;
-        bool found = false;
-        for (int t = 0; t < kPruneTestCount; ++t)
-          if (name == prune_test_name(static_cast<PruneTest>(t))) {
-            opt.search.enabled[t] = false;
-            found = true;
-          }
-        if (!found) throw UsageError("unknown test '" + name + "' in --disable");
-      }
-    }
+    std::string mode_name;
+    MatchOptions opt = parse_match_options(args, &mode_name);
     const bool verbose = args.has("-v") || args.has("--verbose");
     if (verbose)
       opt.prepare.progress = opt.progress = stderr_progress();
@@ -100,17 +78,19 @@ int cmd_match(int argc, char** argv) {
     const std::string out = args.get("--output", args.get("-o", "match.json"));
     check_output_path(out);
     const std::string src = args.positional()[0], tgt = args.positional()[1];
-    StageTimings read_t;
-    ScopedStageTimer t_read(read_t, "read");
-    const TriangleMesh A = read_mesh(src), B = read_mesh(tgt);
+    std::unique_ptr<PreparedShapeCache> cache;
+    if (args.has("--cache")) cache = std::make_unique<PreparedShapeCache>(args.get("--cache"));
     Skeleton sa, sb;
     const bool has_sa = args.has("--source-skeleton"), has_sb = args.has("--target-skeleton");
     if (has_sa) sa = read_skeleton_json(args.get("--source-skeleton"));
     if (has_sb) sb = read_skeleton_json(args.get("--target-skeleton"));
-    t_read.stop();
-    PreparedShape P, Q;
-    MatchResult r = match_meshes(A, B, opt, &P, &Q, has_sa ? &sa : nullptr, has_sb ? &sb : nullptr);
-    StageTimings all = read_t;
+    validate_options(opt);  // before two preparations, not after them
+    StageTimings all;
+    const PreparedShape P = prepare_file(src, opt.prepare, has_sa ? &sa : nullptr, cache.get());
+    all.add("prepare_source", P.timings.total());
+    const PreparedShape Q = prepare_file(tgt, opt.prepare, has_sb ? &sb : nullptr, cache.get());
+    all.add("prepare_target", Q.timings.total());
+    MatchResult r = match_prepared(P, Q, opt);
     all.merge(r.timings);
     r.timings = all;
     write_match_json(out, match_to_json(P, Q, r, src, tgt, mode_name));

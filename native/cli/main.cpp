@@ -12,6 +12,9 @@ const char* kUsageText =
     "commands:\n"
     "  skeleton MESH [-o skel.json] [--obj skel.obj]   extract a curve skeleton\n"
     "  match SOURCE TARGET [-o result.json]            feature-node correspondence (thesis / electors)\n"
+    "  prepare MESH... --cache DIR                     prepare shapes once, for later matches\n"
+    "  batch --cache DIR --out DIR (--pairs FILE | --one-vs-all S T... | --all-pairs M...)\n"
+    "                                                  many pairs, resumable, summary table\n"
     "  info MESH                                       validate a mesh and print its topology\n"
     "  demo [--out DIR]                                skeletons of two generated shapes\n"
     "\n"
@@ -35,6 +38,8 @@ int main(int argc, char** argv) {
   if (cmd == "info") return cmd_info(argc, argv);
   if (cmd == "match") return cmd_match(argc, argv);
   if (cmd == "demo") return cmd_demo(argc, argv);
+  if (cmd == "prepare") return cmd_prepare(argc, argv);
+  if (cmd == "batch") return cmd_batch(argc, argv);
   std::cerr << "symcorr: unknown command '" << cmd << "'\n" << kUsageText;
   return ExitCode::kUsage;
 }
