@@ -4,6 +4,7 @@
 #include <tuple>
 
 #include "bindings.h"
+#include "symcorr/cache/prepared_shape_cache.h"
 #include "symcorr/embedding/oriented_canonical_form.h"
 #include "symcorr/geodesics/heat_method.h"
 #include "symcorr/io/match_json.h"
@@ -222,6 +223,41 @@ void bind_match(py::module_& m) {
       py::arg("vertices"), py::arg("faces"), py::arg("mode") = "thesis", py::arg("skeleton") = nullptr,
       py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",
       py::arg("progress") = py::none(), py::arg("options") = py::dict());
+
+  m.def(
+      "_prepare_cached",
+      [](const py::object& V, const py::object& F, const std::string& cache_dir, const std::string& mode,
+         const Skeleton* skeleton, bool symmetry, bool diagnosis, const std::string& name, const py::object& progress,
+         const py::dict& options) {
+        const TriangleMesh mesh = mesh_from_arrays(V, F);
+        MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
+        apply_prepare_options(o.prepare, options);
+        o.prepare.progress = progress_from(progress);
+        bool hit = false;
+        std::string note;
+        std::shared_ptr<PreparedShape> shape;
+        {
+          py::gil_scoped_release release;
+          const PreparedShapeCache cache(cache_dir);
+          shape = std::make_shared<PreparedShape>(cache.prepare(mesh, o.prepare, skeleton, name, &hit, &note));
+        }
+        return py::make_tuple(shape, hit, note);
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("cache_dir"), py::arg("mode") = "thesis",
+      py::arg("skeleton") = nullptr, py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",
+      py::arg("progress") = py::none(), py::arg("options") = py::dict());
+  m.def(
+      "prepared_shape_key",
+      [](const py::object& V, const py::object& F, const std::string& mode, const Skeleton* skeleton, bool symmetry,
+         bool diagnosis, const py::dict& options) {
+        const TriangleMesh mesh = mesh_from_arrays(V, F);
+        MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
+        apply_prepare_options(o.prepare, options);
+        return prepared_shape_key(mesh, o.prepare, skeleton);
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("mode") = "thesis", py::arg("skeleton") = nullptr,
+      py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("options") = py::dict(),
+      "Cache key of a prepared shape (cache/prepared_shape_cache.h): '<mesh hash>-<preparation hash>'.");
 
   m.def(
       "icd",

@@ -46,7 +46,8 @@ def skeleton_of_file(path, **options):
     return vertices, faces, skeleton, info
 
 
-def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, name="", progress=None, options=None):
+def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, name="", progress=None, options=None,
+            cache=None):
     """Per-shape preprocessing (skeleton, symmetry, structure, MDS, IC table), reusable across matches.
 
     ``mesh`` is a ``(vertices, faces)`` pair of arrays or a file path. Prepare with the
@@ -55,16 +56,28 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     ``options`` overrides numeric preparation options by name: canonical_samples,
     min_scoping_core_share, unity_length_tolerance, trunk_by_paired, ic_sigma_ratio, ...
     (see PrepareOptions in pipeline/prepare_shape.h; an unknown name is refused).
+    ``cache`` is a prepared-shape cache directory (``symcorr prepare --cache``): a valid entry for
+    this mesh, skeleton and options is read instead of preparing (about 1 % of the time); otherwise
+    the shape is prepared and stored. An unusable entry (other format, corrupted) is replaced, with
+    a ``RuntimeWarning`` saying why. ``shape.timings_ms["cache_read"]`` is set when it was read.
     """
     if isinstance(mesh, (str, os.PathLike)):
         name = name or os.fspath(mesh)
         mesh = read_mesh(mesh)
     vertices, faces = mesh
+    if cache is not None:
+        shape, _hit, note = _native._prepare_cached(vertices, faces, os.fspath(cache), mode, skeleton, symmetry,
+                                                    diagnosis, name, progress, dict(options or {}))
+        if note:
+            import warnings
+
+            warnings.warn(note, RuntimeWarning, stacklevel=2)
+        return shape
     return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name, progress, dict(options or {}))
 
 
 def match(source, target, mode="thesis", partial=True, orientation=True, max_tree_nodes=300000, disable=(),
-          tolerances=None):
+          tolerances=None, cache=None):
     """Match two shapes; each is a PreparedShape, a (vertices, faces) pair or a file path.
 
     Returns the result as a dict with the fields of the ``symcorr.match/1`` JSON format;
@@ -74,11 +87,12 @@ def match(source, target, mode="thesis", partial=True, orientation=True, max_tre
     part_share, null_slack, max_candidates, min_length_ratio, min_vote_share, sa_iterations, profile_scale,
     icd_power, spatial_flat_volume, … (the full list: ``apply_tolerances`` in native/python/bind_match.cpp;
     see SearchOptions in correspondence_search.h and VotingOptions in weighted_voting.h; unknown names raise).
+    ``cache``: prepared-shape cache directory for shapes given as paths or arrays (see ``prepare``).
     """
     if not isinstance(source, PreparedShape):
-        source = prepare(source, mode=mode)
+        source = prepare(source, mode=mode, cache=cache)
     if not isinstance(target, PreparedShape):
-        target = prepare(target, mode=mode)
+        target = prepare(target, mode=mode, cache=cache)
     text = _native._match_prepared(source, target, mode, partial, orientation, max_tree_nodes, list(disable),
                                    dict(tolerances or {}))
     result = _json.loads(text)
