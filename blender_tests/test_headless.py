@@ -202,3 +202,27 @@ def test_cli_batch_one_source_many_targets(shape_files, tmp_path):
     assert len(table) == 1 + 3 and "exit 2" in table[-1]
     for name in results:
         assert len(json.loads((out / name).read_text())["matches"]) >= 6
+
+
+def test_cli_batch_with_the_cache_prepares_each_shape_once_across_runs(shape_files, tmp_path):
+    """`--cache DIR`: the first run extracts and prepares every shape into the prepared-shape cache
+    (shared with `symcorr prepare` / `symcorr batch`), the second only reads them, with the same
+    matches."""
+    cache = tmp_path / "cache"
+    runs = []
+    for k in range(2):
+        out = tmp_path / f"batch{k}"
+        r = run_cli(["batch", shape_files["off"], shape_files["other"], shape_files["obj"], "--out-dir", str(out),
+                     "--cache", str(cache)])
+        assert r.returncode == 0, r.stdout[-3000:] + r.stderr[-3000:]
+        runs.append((r.stdout, {p.name: json.loads(p.read_text())["matches"] for p in out.glob("*.json")}))
+    entries = list(cache.glob("*.symprep"))
+    assert len(entries) == 2  # the .off and the .obj hold the same mesh: one entry
+    first, second = runs[0][0], runs[1][0]
+    reports = lambda out: [line for line in out.splitlines() if line.startswith("[symcorr]") and "matches of" in line]
+    assert len(reports(first)) == len(reports(second)) == 2
+    # run 1: both shapes of the first pair extracted; the .obj target is the .off's mesh: read back
+    assert reports(first)[0].count("skeleton extracted") == 2
+    assert "skeleton read from the cache" in reports(first)[1]
+    assert all(r.count("skeleton read from the cache") == 2 for r in reports(second))
+    assert runs[0][1] == runs[1][1] and len(runs[0][1]) == 2

@@ -3,7 +3,8 @@
     blender -b --factory-startup -P <addon>/symcorr_blender/cli.py -- match A B --out result.blend \
         [--json result.json] [--render result.png] [--mode thesis|electors] [--no-orientation] [--no-partial]
     blender -b --factory-startup -P <addon>/symcorr_blender/cli.py -- batch A B C D --out-dir results/ \
-        [--blend] [--render]        # one source against many targets, the source's skeleton extracted once
+        [--blend] [--render] [--cache DIR]  # one source against many targets, each shape prepared once
+    (--cache DIR: the prepared-shape cache of ``symcorr prepare`` / ``symcorr batch``, kept across runs)
 
 The same runs under the ``bpy`` module (Blender as a Python module, e.g. the wheel from the Python
 package registry), without ``--``:
@@ -72,6 +73,8 @@ def parse(argv):
     m.add_argument("--structure", action="store_true", help="also draw the structure of both shapes")
     m.add_argument("--labels", action="store_true", help="number the links")
     m.add_argument("--resolution", default="1280x720", help="render size WxH")
+    m.add_argument("--cache", help="prepared-shape cache folder, shared with 'symcorr prepare/batch' "
+                                   "(a shape found there is neither extracted nor prepared again)")
     b = sub.add_parser("batch", help="match one source against many targets (per-shape work done once)")
     b.add_argument("source")
     b.add_argument("targets", nargs="+")
@@ -84,6 +87,8 @@ def parse(argv):
     b.add_argument("--no-partial", action="store_true")
     b.add_argument("--up", choices=["x", "y", "z"], default="z")
     b.add_argument("--resolution", default="1280x720")
+    b.add_argument("--cache", help="prepared-shape cache folder (as for match); a second run over the same "
+                                   "shapes only matches")
     return p.parse_args(argv)
 
 
@@ -242,6 +247,13 @@ def run_match(args):
     if problem:  # checked before the work, not after it
         print(f"symcorr-blender: error: {problem}", file=sys.stderr)
         return BAD_INPUT
+    if args.cache:
+        try:
+            os.makedirs(args.cache, exist_ok=True)
+        except OSError as exc:
+            print(f"symcorr-blender: error: cannot create --cache {args.cache}: {exc.strerror}", file=sys.stderr)
+            return BAD_INPUT
+    _sub("engine").DISK_CACHE = args.cache or None
     t0 = time.monotonic()
     bpy.ops.wm.read_homefile(use_empty=True)
     try:
@@ -311,8 +323,9 @@ def run_batch(args):
             out=os.path.join(args.out_dir, name + ".blend") if args.blend else None,
             render=os.path.join(args.out_dir, name + ".png") if args.render else None,
             mode=args.mode, no_orientation=args.no_orientation, no_partial=args.no_partial,
-            source_skeleton=skeleton_json if os.path.exists(skeleton_json) else None, target_skeleton=None,
-            up=args.up, no_align=False, structure=False, labels=False, resolution=args.resolution)
+            source_skeleton=skeleton_json if not args.cache and os.path.exists(skeleton_json) else None,
+            target_skeleton=None, up=args.up, no_align=False, structure=False, labels=False,
+            resolution=args.resolution, cache=args.cache)
         t = time.monotonic()
         code = run_match(one)
         n = "—"
@@ -321,7 +334,7 @@ def run_batch(args):
 
             with open(one.json) as f:
                 n = len(json.load(f)["matches"])
-            if one.source_skeleton is None:
+            if one.source_skeleton is None and not args.cache:
                 import bpy
 
                 src = next(o for o in bpy.data.objects if o.get("symcorr_partner") and o.name == stem)

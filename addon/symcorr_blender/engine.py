@@ -17,6 +17,12 @@ from . import mesh_data, native, skeleton_object
 _CACHE = {}
 _CACHE_SIZE = 8
 
+#: Folder of the native prepared-shape cache (``symcorr prepare --cache``), shared with the
+#: ``symcorr`` tool and ``symcorr.batch``; None keeps prepared shapes in memory only. The headless
+#: ``cli.py --cache DIR`` sets it, so a second run over a library reads every shape instead of
+#: extracting and preparing it again.
+DISK_CACHE = None
+
 
 def module():
     """The native ``symcorr`` module (raises ``native.NativeModuleError`` with the reason)."""
@@ -98,16 +104,38 @@ def prepared_shape(mesh_obj, mode="thesis", progress=None):
     sc = module()
     V, F = mesh_data.mesh_arrays(mesh_obj)
     cb = progress.callback() if progress is not None else None
+    if DISK_CACHE and skeleton_object.skeleton_object_of(mesh_obj) is None:
+        return _prepared_through_disk_cache(sc, mesh_obj, V, F, mode, cb)
     skeleton, note = ensure_skeleton(mesh_obj, V, F, cb)
     key = _key(V, F, skeleton, mode)
     if key in _CACHE:
         return _CACHE[key], [note] if note else []
-    prepared = sc.prepare((V, F), mode=mode, skeleton=skeleton, name=mesh_obj.name, progress=cb)
+    prepared = sc.prepare((V, F), mode=mode, skeleton=skeleton, name=mesh_obj.name, progress=cb, cache=DISK_CACHE)
     _CACHE[key] = prepared
     while len(_CACHE) > _CACHE_SIZE:
         _CACHE.pop(next(iter(_CACHE)))
     notes = [note] if note else []
     notes += [f"'{mesh_obj.name}': {m}" for m in prepared.messages]
+    return prepared, notes
+
+
+def _prepared_through_disk_cache(sc, mesh_obj, V, F, mode, cb):
+    """A mesh object without a skeleton object, with the disk cache on: the cache entry of the
+    mesh as extracted (skeleton included) is read, or the shape is extracted, prepared and stored;
+    its skeleton then becomes the object's skeleton object, as an extraction would."""
+    import warnings
+
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        prepared = sc.prepare((V, F), mode=mode, name=mesh_obj.name, progress=cb, cache=DISK_CACHE)
+    skeleton_object.write_skeleton_object(mesh_obj, prepared.skeleton)
+    _CACHE[_key(V, F, prepared.skeleton, mode)] = prepared
+    read = "cache_read" in prepared.timings_ms
+    notes = [f"'{mesh_obj.name}': skeleton {'read from the cache' if read else 'extracted'} "
+             f"({prepared.skeleton.n_nodes} nodes)"]
+    notes += [f"'{mesh_obj.name}': {w.message}" for w in caught]
+    if not read:
+        notes += [f"'{mesh_obj.name}': {m}" for m in prepared.messages]
     return prepared, notes
 
 
