@@ -129,20 +129,18 @@ int run_guarded(const std::string& command, const std::function<int()>& body) {
 
 PreparedShape prepare_file(const std::string& path, const PrepareOptions& options, const Skeleton* skeleton,
                            const PreparedShapeCache* cache, bool* from_cache) {
+  if (cache) {
+    std::string note;
+    PreparedShape s = cache->prepare_file(path, options, skeleton, path, from_cache, &note);
+    if (!note.empty()) std::cerr << "[symcorr] " << note << "\n";
+    return s;
+  }
   StageTimings read_t;
   ScopedStageTimer t_read(read_t, "read");
   const TriangleMesh mesh = read_mesh(path);
   t_read.stop();
-  if (!cache) {
-    if (from_cache) *from_cache = false;
-    PreparedShape s = prepare_shape(mesh, options, skeleton, path);
-    read_t.merge(s.timings);
-    s.timings = read_t;
-    return s;
-  }
-  std::string note;
-  PreparedShape s = cache->prepare(mesh, options, skeleton, path, from_cache, &note);
-  if (!note.empty()) std::cerr << "[symcorr] " << note << "\n";
+  if (from_cache) *from_cache = false;
+  PreparedShape s = prepare_shape(mesh, options, skeleton, path);
   read_t.merge(s.timings);
   s.timings = read_t;
   return s;

@@ -247,6 +247,26 @@ void bind_match(py::module_& m) {
       py::arg("skeleton") = nullptr, py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",
       py::arg("progress") = py::none(), py::arg("options") = py::dict());
   m.def(
+      "_prepare_file_cached",
+      [](const std::string& path, const std::string& cache_dir, const std::string& mode, const Skeleton* skeleton,
+         bool symmetry, bool diagnosis, const std::string& name, const py::object& progress, const py::dict& options) {
+        MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
+        apply_prepare_options(o.prepare, options);
+        o.prepare.progress = progress_from(progress);
+        bool hit = false;
+        std::string note;
+        std::shared_ptr<PreparedShape> shape;
+        {
+          py::gil_scoped_release release;
+          const PreparedShapeCache cache(cache_dir);
+          shape = std::make_shared<PreparedShape>(cache.prepare_file(path, o.prepare, skeleton, name, &hit, &note));
+        }
+        return py::make_tuple(shape, hit, note);
+      },
+      py::arg("path"), py::arg("cache_dir"), py::arg("mode") = "thesis", py::arg("skeleton") = nullptr,
+      py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",
+      py::arg("progress") = py::none(), py::arg("options") = py::dict());
+  m.def(
       "prepared_shape_key",
       [](const py::object& V, const py::object& F, const std::string& mode, const Skeleton* skeleton, bool symmetry,
          bool diagnosis, const py::dict& options) {

@@ -61,18 +61,24 @@ def prepare(mesh, mode="thesis", skeleton=None, symmetry=True, diagnosis=True, n
     the shape is prepared and stored. An unusable entry (other format, corrupted) is replaced, with
     a ``RuntimeWarning`` saying why. ``shape.timings_ms["cache_read"]`` is set when it was read.
     """
-    if isinstance(mesh, (str, os.PathLike)):
-        name = name or os.fspath(mesh)
-        mesh = read_mesh(mesh)
-    vertices, faces = mesh
     if cache is not None:
-        shape, _hit, note = _native._prepare_cached(vertices, faces, os.fspath(cache), mode, skeleton, symmetry,
-                                                    diagnosis, name, progress, dict(options or {}))
+        if isinstance(mesh, (str, os.PathLike)):  # a file seen before is not even read (its entry is)
+            shape, _hit, note = _native._prepare_file_cached(os.fspath(mesh), os.fspath(cache), mode, skeleton,
+                                                             symmetry, diagnosis, name or os.fspath(mesh), progress,
+                                                             dict(options or {}))
+        else:
+            vertices, faces = mesh
+            shape, _hit, note = _native._prepare_cached(vertices, faces, os.fspath(cache), mode, skeleton, symmetry,
+                                                        diagnosis, name, progress, dict(options or {}))
         if note:
             import warnings
 
             warnings.warn(note, RuntimeWarning, stacklevel=2)
         return shape
+    if isinstance(mesh, (str, os.PathLike)):
+        name = name or os.fspath(mesh)
+        mesh = read_mesh(mesh)
+    vertices, faces = mesh
     return _native._prepare(vertices, faces, mode, skeleton, symmetry, diagnosis, name, progress, dict(options or {}))
 
 

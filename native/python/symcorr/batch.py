@@ -118,6 +118,26 @@ def prepare_unit(mesh, cache_dir, mode="thesis"):
         return f"{type(e).__name__}: {e}"
 
 
+_SHAPES = {}  # per worker process: the last prepared shapes read, by file stamp (see _shape)
+_SHAPES_SIZE = 16
+
+
+def _shape(path, cache_dir, mode):
+    """Prepared shape of a file through the cache, kept in this process while its file is unchanged
+    (a one-vs-all source is read once per worker)."""
+    import symcorr
+
+    st = os.stat(path)
+    key = (os.path.realpath(path), st.st_size, st.st_mtime_ns, os.path.abspath(cache_dir), mode)
+    shape = _SHAPES.pop(key, None)
+    if shape is None:
+        shape = symcorr.prepare(path, mode=mode, cache=cache_dir)
+    _SHAPES[key] = shape  # most recent last
+    while len(_SHAPES) > _SHAPES_SIZE:
+        _SHAPES.pop(next(iter(_SHAPES)))
+    return shape
+
+
 def match_unit(source, target, result, cache_dir, mode="thesis", *prepare_errors):
     """Match one pair through the cache and write its result JSON; returns the summary row."""
     import symcorr
@@ -132,8 +152,8 @@ def match_unit(source, target, result, cache_dir, mode="thesis", *prepare_errors
         try:
             if errors:
                 raise RuntimeError(errors[0])
-            P = symcorr.prepare(source, mode=mode, cache=cache_dir)
-            Q = symcorr.prepare(target, mode=mode, cache=cache_dir)
+            P = _shape(source, cache_dir, mode)
+            Q = _shape(target, cache_dir, mode)
             r = symcorr.match(P, Q, mode=mode)
             for key in ("match_pairs", "match_scores"):
                 r.pop(key, None)

@@ -12,6 +12,7 @@
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/timer.h"
 #include "symcorr/io/atomic_file.h"
+#include "symcorr/io/read_mesh.h"
 
 namespace symcorr {
 namespace fs = std::filesystem;
@@ -425,11 +426,15 @@ std::string prepare_options_fingerprint(const PrepareOptions& o) {
   return os.str();
 }
 
-std::string prepared_shape_key(const TriangleMesh& mesh, const PrepareOptions& options, const Skeleton* given) {
+std::string preparation_hash(const PrepareOptions& options, const Skeleton* given) {
   std::string prep = prepare_options_fingerprint(options);
   prep += "format=" + std::to_string(kPreparedShapeFormatVersion) + "\n";
   prep += "skeleton=" + (given ? hex64(skeleton_hash(*given)) : std::string("extracted")) + "\n";
-  return hex64(mesh_hash(mesh)) + "-" + hex64(fnv1a(prep.data(), prep.size()));
+  return hex64(fnv1a(prep.data(), prep.size()));
+}
+
+std::string prepared_shape_key(const TriangleMesh& mesh, const PrepareOptions& options, const Skeleton* given) {
+  return hex64(mesh_hash(mesh)) + "-" + preparation_hash(options, given);
 }
 
 std::string serialize_prepared_shape(const PreparedShape& shape, const std::string& key) {
@@ -522,6 +527,86 @@ void PreparedShapeCache::write(const std::string& key, const PreparedShape& shap
   AtomicFileWriter out(path_for(key));
   out.stream().write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
   out.commit();
+}
+
+namespace {
+
+// What a file looked like when its key was computed: real path, size, modification time (ns).
+struct FileStamp {
+  std::string real_path;
+  std::uintmax_t size = 0;
+  long long mtime = 0;
+  bool ok = false;
+};
+
+FileStamp stamp_of(const std::string& path) {
+  FileStamp st;
+  std::error_code ec;
+  st.real_path = fs::canonical(path, ec).string();
+  if (ec) return st;
+  st.size = fs::file_size(st.real_path, ec);
+  if (ec) return st;
+  const auto t = fs::last_write_time(st.real_path, ec);
+  if (ec) return st;
+  st.mtime = static_cast<long long>(t.time_since_epoch().count());
+  st.ok = true;
+  return st;
+}
+
+std::string stamp_line(const FileStamp& st) {
+  return st.real_path + "\n" + std::to_string(st.size) + "\n" + std::to_string(st.mtime) + "\n";
+}
+
+}  // namespace
+
+PreparedShape PreparedShapeCache::prepare_file(const std::string& path, const PrepareOptions& options,
+                                               const Skeleton* given_skeleton, const std::string& name,
+                                               bool* from_cache, std::string* note) const {
+  validate_options(options);
+  const auto start = std::chrono::steady_clock::now();
+  const std::string label = name.empty() ? path : name;
+  const std::string prep = preparation_hash(options, given_skeleton);
+  const FileStamp st = stamp_of(path);
+  const fs::path files = fs::path(directory_) / "files";
+  fs::path index;
+  if (st.ok) {
+    index = files / (hex64(fnv1a(st.real_path.data(), st.real_path.size())) + "-" + prep + ".txt");
+    bool present = false;
+    const std::string text = read_file_bytes(index.string(), present);
+    const std::string head = stamp_line(st);
+    if (present && text.size() > head.size() && text.compare(0, head.size(), head) == 0) {
+      std::string key = text.substr(head.size());
+      while (!key.empty() && (key.back() == '\n' || key.back() == '\r')) key.pop_back();
+      CacheLookup found = read(key);
+      if (found.shape) {
+        if (from_cache) *from_cache = true;
+        PreparedShape s = std::move(*found.shape);
+        s.name = label;
+        s.timings = StageTimings{};
+        s.timings.add("cache_read",
+                      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+        return s;
+      }
+    }
+  }
+  StageTimings read_t;
+  ScopedStageTimer t_read(read_t, "read");
+  const TriangleMesh mesh = read_mesh(path);
+  t_read.stop();
+  PreparedShape s = prepare(mesh, options, given_skeleton, label, from_cache, note);
+  if (st.ok) {  // remember the file's key (best effort: a read-only cache still works, only slower)
+    try {
+      std::error_code ec;
+      fs::create_directories(files, ec);
+      AtomicFileWriter w(index.string());
+      w.stream() << stamp_line(st) << prepared_shape_key(mesh, options, given_skeleton) << "\n";
+      w.commit();
+    } catch (const IOError&) {
+    }
+  }
+  read_t.merge(s.timings);
+  s.timings = read_t;
+  return s;
 }
 
 PreparedShape PreparedShapeCache::prepare(const TriangleMesh& mesh, const PrepareOptions& options,

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <tuple>
@@ -9,6 +10,7 @@
 #include "prepared_shapes.h"
 #include "symcorr/core/exceptions.h"
 #include "symcorr/io/match_json.h"
+#include "symcorr/io/read_mesh.h"
 #include "symcorr/pipeline/match.h"
 #include "symcorr/shapes/procedural.h"
 
@@ -170,4 +172,31 @@ TEST(PreparedShapeCacheTest, a_file_in_place_of_the_directory_is_a_clear_error) 
   const fs::path file = dir.path / "not_a_dir";
   std::ofstream(file) << "x";
   EXPECT_THROW({ const PreparedShapeCache cache(file.string()); }, IOError);
+}
+
+TEST(PreparedShapeCacheTest, a_file_seen_before_is_not_read_again_and_a_changed_file_is) {
+  TempDir dir;
+  const PreparedShapeCache cache((dir.path / "cache").string());
+  const std::string file = (dir.path / "shape.off").string();
+  TriangleMesh mesh = make_quadruped();
+  write_mesh(file, mesh);
+  bool hit = true;
+  const PreparedShape a = cache.prepare_file(file, thesis().prepare, nullptr, "", &hit);
+  EXPECT_FALSE(hit);
+  EXPECT_EQ(a.name, file);
+  EXPECT_GT(a.timings.get("read"), 0.0);
+  const PreparedShape b = cache.prepare_file(file, thesis().prepare, nullptr, "b", &hit);
+  EXPECT_TRUE(hit);
+  EXPECT_EQ(b.timings.get("read"), 0.0);  // only the entry was read, not the mesh
+  EXPECT_EQ(b.mesh.V, a.mesh.V);
+  // Same size, other content, later modification time: read, hashed and prepared again.
+  mesh.V(0, 2) = -mesh.V(0, 2);
+  fs::last_write_time(file, fs::last_write_time(file) - std::chrono::seconds(5));
+  const auto before = fs::last_write_time(file);
+  write_mesh(file, mesh);
+  ASSERT_NE(fs::last_write_time(file), before);
+  const PreparedShape c = cache.prepare_file(file, thesis().prepare, nullptr, "", &hit);
+  EXPECT_FALSE(hit);
+  EXPECT_EQ(c.mesh.V(0, 2), mesh.V(0, 2));
+  EXPECT_THROW(cache.prepare_file((dir.path / "missing.off").string(), thesis().prepare, nullptr), IOError);
 }

@@ -36,6 +36,10 @@ constexpr int kPreparedShapeFormatVersion = 1;
 std::string prepared_shape_key(const TriangleMesh& mesh, const PrepareOptions& options,
                                const Skeleton* given_skeleton = nullptr);
 
+/// \brief The second half of the key: hash of the options' fingerprint, the given skeleton (if
+/// any) and the format version.
+std::string preparation_hash(const PrepareOptions& options, const Skeleton* given_skeleton = nullptr);
+
 /// \brief Text listing every option of `options` that changes a prepared shape, one `name=value`
 /// per line with values printed exactly (the preparation hash is taken over it; the progress
 /// callback is not part of it).
@@ -69,6 +73,14 @@ class PreparedShapeCache {
   CacheLookup read(const std::string& key) const;
   /// \brief Write (or replace) the entry with `key`, atomically. \throw IOError on write failure.
   void write(const std::string& key, const PreparedShape& shape) const;
+
+  /// \brief `prepare` for a mesh file. The cache also remembers which key a file had (by its
+  /// real path, size and modification time, in `DIR/files/`), so a file seen before is not even
+  /// read: only its entry is. A file that changed is read and hashed again. The shape's name is
+  /// `name`, or the path when empty. \throw what `read_mesh` and `prepare` throw.
+  PreparedShape prepare_file(const std::string& path, const PrepareOptions& options, const Skeleton* given_skeleton,
+                             const std::string& name = "", bool* from_cache = nullptr,
+                             std::string* note = nullptr) const;
 
   /// \brief The prepared shape of `mesh`: read from the cache when a valid entry exists, otherwise
   /// `prepare_shape(mesh, options, given_skeleton, name)` and stored. `from_cache` (optional) says
