@@ -212,10 +212,13 @@ def run(pairs, cache_dir, out_dir, client=None, mode="thesis", serial=False, wor
             todo.append(i)
     meshes = sorted({m for i in todo for m in jobs[i][:2]})
 
-    if serial:
-        errors = {m: prepare_unit(m, cache_dir, mode) for m in meshes}
+    if serial:  # each shape prepared when a pair first needs it, so results come out early
+        errors = {}
         for i in todo:
             s, t, res = jobs[i]
+            for m in (s, t):
+                if m not in errors:
+                    errors[m] = prepare_unit(m, cache_dir, mode)
             report(i, match_unit(s, t, res, cache_dir, mode, errors[s], errors[t]))
     elif todo:
         own_cluster = None

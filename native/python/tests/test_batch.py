@@ -130,18 +130,21 @@ def test_local_cluster_equals_serial_run(symcorr, library, tmp_path):
 
 def test_a_killed_batch_keeps_its_results_and_a_rerun_does_only_the_rest(library, tmp_path):
     cache, out = str(tmp_path / "cache"), str(tmp_path / "out")
+    quad, moved = library[0], library[4]  # one mesh content: the second pair needs no preparation
+    others = [(a, b) for a in library for b in library if a != b and {a, b} != {quad, moved}]
     pairs = tmp_path / "pairs.txt"
-    pairs.write_text("".join(f"{a} {b}\n" for a in library for b in library if a != b))  # 20 pairs
+    pairs.write_text("".join(f"{a} {b}\n" for a, b in [(quad, moved), (moved, quad)] + others))  # 20 pairs
     cmd = [sys.executable, "-m", "symcorr.batch", "--cache", cache, "--out", out, "--pairs", str(pairs), "--serial"]
     env = dict(os.environ, PYTHONPATH=PYTHONPATH)
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, env=env)
     deadline = time.time() + 120
-    while time.time() < deadline and len(glob.glob(os.path.join(out, "*--*.json"))) < 3:
-        time.sleep(0.05)
+    # Killed once the first two results are there: the third pair waits for a shape's preparation.
+    while time.time() < deadline and len(glob.glob(os.path.join(out, "*--*.json"))) < 2:
+        time.sleep(0.01)
     p.send_signal(signal.SIGKILL)
     p.wait()
     kept = glob.glob(os.path.join(out, "*--*.json"))
-    assert 3 <= len(kept) < 20
+    assert 2 <= len(kept) < 20
     for f in kept:
         matches_of(f)  # every file that exists is a whole result
     r = run(cmd)
@@ -165,12 +168,11 @@ def test_a_lost_worker_loses_no_result(symcorr, library, tmp_path):
         out = tmp_path / "out"
         killed = []
 
-        def kill_worker_once():
+        def kill_worker_once():  # as soon as the first shape is in the cache, the others still to do
             deadline = time.time() + 120
-            while time.time() < deadline and len(glob.glob(str(out / "*--*.json"))) < 2:
-                time.sleep(0.05)
-            pids = client.run(os.getpid)
-            for pid in pids.values():
+            while time.time() < deadline and not glob.glob(str(tmp_path / "cache" / "*.symprep")):
+                time.sleep(0.01)
+            for pid in client.run(os.getpid).values():
                 os.kill(pid, signal.SIGKILL)
                 killed.append(pid)
 
