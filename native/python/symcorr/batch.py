@@ -165,6 +165,12 @@ def match_unit(source, target, result, cache_dir, mode="thesis", *prepare_errors
     return row
 
 
+def match_chunk(units, cache_dir, mode, meshes, *prepare_errors):
+    """``match_unit`` for several pairs; ``prepare_errors`` are those of ``meshes``, in order."""
+    errors = dict(zip(meshes, prepare_errors))
+    return [match_unit(s, t, res, cache_dir, mode, errors[s], errors[t]) for s, t, res in units]
+
+
 # --- driver --------------------------------------------------------------------------------------
 
 def write_summary(rows, out_dir):
@@ -233,21 +239,28 @@ def run(pairs, cache_dir, out_dir, client=None, mode="thesis", serial=False, wor
 
             prepared = {m: client.submit(prepare_unit, m, cache_dir, mode, key=f"prepare-{_task_id(m, mode)}",
                                          pure=False) for m in meshes}
+            # Pairs go to the workers in small chunks: one task per pair costs the scheduler more
+            # than the match itself once the shapes are in the cache (about 3 ms a pair).
+            n_workers = max(1, len(client.scheduler_info().get("workers", {})))
+            size = max(1, min(32, len(todo) // (8 * n_workers)))
             futures = {}
-            for i in todo:
-                s, t, res = jobs[i]
-                f = client.submit(match_unit, s, t, res, cache_dir, mode, prepared[s], prepared[t],
-                                  key=f"match-{_task_id(res, mode)}", pure=False)
-                futures[f] = i
+            for c in range(0, len(todo), size):
+                chunk = todo[c:c + size]
+                units = [jobs[i] for i in chunk]
+                needs = sorted({m for s, t, _ in units for m in (s, t)})
+                f = client.submit(match_chunk, units, cache_dir, mode, needs, *[prepared[m] for m in needs],
+                                  key=f"match-{_task_id(units[0][2], mode)}", pure=False)
+                futures[f] = chunk
             for f in as_completed(list(futures)):
-                i = futures[f]
+                chunk = futures[f]
                 try:
-                    row = f.result()
+                    chunk_rows = f.result()
                 except Exception as e:  # a worker lost too often, a scheduler failure
-                    s, t, res = jobs[i]
-                    row = {"source": s, "target": t, "result": res, "status": "failed", "matches": "",
-                           "seconds": 0.0, "error": f"{type(e).__name__}: {e}"}
-                report(i, row)
+                    chunk_rows = [{"source": s, "target": t, "result": res, "status": "failed", "matches": "",
+                                   "seconds": 0.0, "error": f"{type(e).__name__}: {e}"}
+                                  for s, t, res in (jobs[i] for i in chunk)]
+                for i, row in zip(chunk, chunk_rows):
+                    report(i, row)
         finally:
             if own_cluster is not None:
                 client.close()
