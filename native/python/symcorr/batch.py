@@ -154,11 +154,10 @@ def match_unit(source, target, result, cache_dir, mode="thesis", *prepare_errors
                 raise RuntimeError(errors[0])
             P = _shape(source, cache_dir, mode)
             Q = _shape(target, cache_dir, mode)
-            r = symcorr.match(P, Q, mode=mode)
-            for key in ("match_pairs", "match_scores"):
-                r.pop(key, None)
-            _write_atomically(result, json.dumps(r, indent=1))
-            row["matches"] = len(r["matches"])
+            # The native JSON text as it is (what symcorr.match parses), with symcorr.match's defaults.
+            text = symcorr._native._match_prepared(P, Q, mode, True, True, 300000, [], {})
+            _write_atomically(result, text)
+            row["matches"] = len(json.loads(text)["matches"])
         except Exception as e:
             row.update(status="failed", error=str(e).replace("\t", " ").replace("\n", " "))
     row["seconds"] = round(time.perf_counter() - start, 3)
