@@ -86,10 +86,12 @@ int cmd_match(int argc, char** argv) {
     if (has_sb) sb = read_skeleton_json(args.get("--target-skeleton"));
     validate_options(opt);  // before two preparations, not after them
     StageTimings all;
+    ScopedStageTimer t_src(all, "prepare_source");
     const PreparedShape P = prepare_file(src, opt.prepare, has_sa ? &sa : nullptr, cache.get());
-    all.add("prepare_source", P.timings.total());
+    t_src.stop();
+    ScopedStageTimer t_tgt(all, "prepare_target");
     const PreparedShape Q = prepare_file(tgt, opt.prepare, has_sb ? &sb : nullptr, cache.get());
-    all.add("prepare_target", Q.timings.total());
+    t_tgt.stop();
     MatchResult r = match_prepared(P, Q, opt);
     all.merge(r.timings);
     r.timings = all;

@@ -103,6 +103,7 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     else if (key == "ic_sigma_ratio") o.ic.sigma_ratio = x;
     else if (key == "profile_bins") o.profile.bins = as_int(key, x);
     else if (key == "profile_range") o.profile.range = x;
+    else if (key == "max_input_vertices") o.skeleton.max_input_vertices = as_int(key, x);
     else throw InvalidInputError("unknown prepare option '" + key + "'");
   }
 }

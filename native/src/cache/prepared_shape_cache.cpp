@@ -377,6 +377,7 @@ std::string prepare_options_fingerprint(const PrepareOptions& o) {
   d("skeleton.level_set_voxel_ratio", sk.level_set_voxel_ratio);
   d("skeleton.min_component_area_ratio", sk.min_component_area_ratio);
   i("skeleton.canonical_frame", sk.canonical_frame);
+  i("skeleton.max_input_vertices", sk.max_input_vertices);
   i("use_symmetry", o.use_symmetry);
   const auto& sy = o.symmetry;
   d("symmetry.similarity_tolerance", sy.similarity_tolerance);

@@ -1,9 +1,5 @@
 #include "symcorr/pipeline/prepare_shape.h"
 
-#include "symcorr/core/option_checks.h"
-
-#include "symcorr/embedding/oriented_canonical_form.h"
-
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
@@ -11,8 +7,11 @@
 #include <map>
 
 #include "symcorr/core/exceptions.h"
+#include "symcorr/core/option_checks.h"
+#include "symcorr/embedding/oriented_canonical_form.h"
 #include "symcorr/geodesics/heat_method.h"
 #include "symcorr/geodesics/skeleton_geodesics.h"
+#include "symcorr/skeleton/decimate_tracked.h"
 
 namespace symcorr {
 namespace {
@@ -71,6 +70,29 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   PreparedShape S;
   S.name = name;
   S.mesh = mesh;
+  // A mesh larger than `SkeletonOptions::max_input_vertices` is decimated once
+  // (`decimate_tracked_frame_free`), and the skeleton (when extracted: the same one
+  // `extract_skeleton` gives) and every surface stage run on that copy. They measure smooth,
+  // area-normalized quantities; a scan's millions of vertices only cost time and memory there.
+  // Results refer to the input's vertices through the decimation's vertex map.
+  DecimatedMesh proxy;
+  const TriangleMesh* surface = &mesh;
+  std::vector<int> on_surface;  // #V input vertex -> vertex of `surface` (empty: the same)
+  const int max_vertices = opt.skeleton.max_input_vertices;
+  if (max_vertices > 0 && mesh.n_vertices() > max_vertices) {
+    ScopedStageTimer t(S.timings, "surface_proxy");
+    validate_mesh(mesh);
+    try {
+      proxy = decimate_tracked_frame_free(mesh, max_vertices / 2, opt.skeleton.decimation_max_aspect);
+      surface = &proxy.mesh;
+      on_surface = proxy.vertex_map;
+      S.messages.push_back("skeleton and surface stages on a decimated copy (" + std::to_string(proxy.mesh.n_vertices()) +
+                           " of " + std::to_string(mesh.n_vertices()) + " vertices)");
+    } catch (const TopologyError&) {  // not manifold: the whole mesh, only slower
+      S.messages.push_back("surface stages on all " + std::to_string(mesh.n_vertices()) +
+                           " vertices (the mesh is not manifold, so it could not be decimated)");
+    }
+  }
   {
     ScopedStageTimer t(S.timings, "skeleton");
     if (given) {
@@ -87,8 +109,14 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     } else {
       SkeletonOptions so = opt.skeleton;
       if (!so.progress) so.progress = opt.progress;
-      SkeletonResult r = extract_skeleton(mesh, so);
+      if (!on_surface.empty()) so.max_input_vertices = 0;  // already decimated
+      SkeletonResult r = extract_skeleton(*surface, so);
       S.skeleton = std::move(r.skeleton);
+      if (!on_surface.empty()) {  // node of each input vertex: that of the copy's vertex it went to
+        std::vector<int> node(mesh.n_vertices());
+        for (int v = 0; v < mesh.n_vertices(); ++v) node[v] = S.skeleton.vertex_node[on_surface[v]];
+        S.skeleton.vertex_node = std::move(node);
+      }
       S.messages.insert(S.messages.end(), r.messages.begin(), r.messages.end());
       S.timings.merge(r.timings, "skeleton.");
     }
@@ -308,17 +336,19 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   }
   report_progress(opt.progress, "prepare", 0.7);
 
-  // Surface distances of the feature points, IC table, orientation frames.
+  // Surface distances of the feature points, IC table, orientation frames (on `surface`, see above;
+  // feature points go through the decimation's map).
+  auto surface_vertex = [&](int v) { return on_surface.empty() ? v : on_surface[v]; };
   ScopedStageTimer t_geo(S.timings, "surface_geodesics");
-  const HeatMethodSolver heat(mesh);
+  const HeatMethodSolver heat(*surface);
   std::vector<int> sources(F);
-  for (int f = 0; f < F; ++f) sources[f] = S.features[f].surface_vertex;
+  for (int f = 0; f < F; ++f) sources[f] = surface_vertex(S.features[f].surface_vertex);
   const Eigen::MatrixXd D = heat.distances(sources);
-  S.distance_profile = distance_profiles(mesh, D, opt.profile);
+  S.distance_profile = distance_profiles(*surface, D, opt.profile);
   t_geo.stop();
   {
     ScopedStageTimer t(S.timings, "ic_table");
-    S.ic = std::make_shared<IntersectionConfiguration>(mesh, D, opt.ic);
+    S.ic = std::make_shared<IntersectionConfiguration>(*surface, D, opt.ic);
   }
   report_progress(opt.progress, "prepare", 0.9);
   {
@@ -342,13 +372,13 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
     // One canonical form per large enough mesh component; a triple has a handedness only when its
     // three points lie in one decided form.
     std::vector<OrientedCanonicalForm> forms;
-    std::vector<int> form_of(mesh.n_vertices(), -1);
+    std::vector<int> form_of(surface->n_vertices(), -1);
     if (S.oriented) {
       std::vector<int> points;
-      for (int f : ends) points.push_back(S.features[f].surface_vertex);
-      forms = oriented_canonical_forms(mesh, heat, opt.canonical_form, opt.orientation_component_share, points);
+      for (int f : ends) points.push_back(surface_vertex(S.features[f].surface_vertex));
+      forms = oriented_canonical_forms(*surface, heat, opt.canonical_form, opt.orientation_component_share, points);
       for (size_t k = 0; k < forms.size(); ++k) {
-        for (int v = 0; v < mesh.n_vertices(); ++v)
+        for (int v = 0; v < surface->n_vertices(); ++v)
           if (forms[k].in_component[v]) form_of[v] = static_cast<int>(k);
         if (!forms[k].decided)
           S.messages.push_back(std::string("orientation test silent for ") +
@@ -419,8 +449,9 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
           put_triple_in(S.root_handedness, fa, fb, fc, thresholded(root_chirality(fa, fb, fc)));
           // Chirality in the oriented canonical form; below the threshold or not the same in the
           // check forms: 0 (not used), else scaled so that it passes the search's confidence check.
-          const int va = S.features[fa].surface_vertex, vb = S.features[fb].surface_vertex,
-                    vc = S.features[fc].surface_vertex;
+          const int va = surface_vertex(S.features[fa].surface_vertex),
+                    vb = surface_vertex(S.features[fb].surface_vertex),
+                    vc = surface_vertex(S.features[fc].surface_vertex);
           const int form = form_of[va];
           double h = form >= 0 && form_of[vb] == form && form_of[vc] == form && forms[form].decided
                          ? stable_canonical_chirality(forms[form], va, vb, vc)

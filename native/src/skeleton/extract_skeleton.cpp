@@ -3,6 +3,7 @@
 #include "symcorr/core/option_checks.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <functional>
 #include <limits>
@@ -264,10 +265,39 @@ void validate_options(const SkeletonOptions& o) {
   check_option("max_hole_edges", o.max_hole_edges, 0, 1e9);
   check_option_above("level_set_voxel_ratio", o.level_set_voxel_ratio, 0, 0.5);
   check_option("min_component_area_ratio", o.min_component_area_ratio, 0, 1);
+  if (o.max_input_vertices != 0) check_option("max_input_vertices (0 = never)", o.max_input_vertices, 1000, 1 << 30);
 }
 
 SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions& opt) {
   validate_options(opt);
+  if (opt.max_input_vertices > 0 && mesh.n_vertices() > opt.max_input_vertices) {
+    const MeshReport report = validate_mesh(mesh);  // throws on unusable input
+    DecimatedMesh copy;
+    const auto start = std::chrono::steady_clock::now();
+    try {
+      copy = decimate_tracked_frame_free(mesh, opt.max_input_vertices / 2, opt.decimation_max_aspect);
+    } catch (const TopologyError&) {
+      copy.mesh.V.resize(0, 3);  // not manifold: extracted from the whole mesh below, only slower
+    }
+    if (copy.mesh.n_vertices() > 0) {
+      const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      SkeletonOptions inner = opt;
+      inner.max_input_vertices = 0;
+      SkeletonResult res = extract_skeleton(copy.mesh, inner);
+      std::vector<int> node(mesh.n_vertices());
+      for (int v = 0; v < mesh.n_vertices(); ++v) node[v] = res.skeleton.vertex_node[copy.vertex_map[v]];
+      res.skeleton.vertex_node = std::move(node);
+      res.mesh_report = report;
+      StageTimings t;
+      t.add("input_decimate", ms);
+      t.merge(res.timings);
+      res.timings = t;
+      res.messages.insert(res.messages.begin(), "extracted from a decimated copy (" +
+                                                    std::to_string(copy.mesh.n_vertices()) + " of " +
+                                                    std::to_string(mesh.n_vertices()) + " vertices)");
+      return res;
+    }
+  }
   // Option canonical_frame. The contraction, the decimation and the level-set voxels react to the
   // frame and to rounding: a rotated, moved or scaled copy of a mesh gave another skeleton (CGAL's
   // cow rotated: 200 nodes instead of 226), and at tiny scales CGAL's absolute tolerances coarsen it.

@@ -33,6 +33,14 @@ struct DecimatedMesh {
 DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices, double max_aspect_ratio = 5.0,
                                const std::function<void(double)>& progress = {});
 
+/// \brief `decimate_tracked` whose collapses do not depend on where the mesh stands: it runs on a
+/// copy in the surface's own frame, in bounding-box units snapped to a 2^-20 grid (the working
+/// copy of `extract_skeleton`), so rotated, moved and scaled copies of a mesh are decimated alike.
+/// Collapses keep vertex positions, so the output's vertices are input vertices, at their input
+/// positions.
+DecimatedMesh decimate_tracked_frame_free(const TriangleMesh& mesh, int target_vertices, double max_aspect_ratio = 5.0,
+                                          const std::function<void(double)>& progress = {});
+
 /// \brief The same decimation through OpenMesh's `DecimaterT` itself (the
 /// implementation `decimate_tracked` replaced). Slower; its output is identical.
 /// Kept as the reference for tests and benchmarks.
