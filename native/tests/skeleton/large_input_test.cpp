@@ -72,7 +72,7 @@ TEST(LargeInputTest, prepare_uses_the_same_copy_and_matches_like_the_whole_mesh)
   MatchOptions o = MatchOptions::for_mode(MatchMode::Thesis);
   MatchOptions small = o;
   // A copy of half the vertices (5.4k): coarser copies change the geodesic distance profiles by
-  // more than the vote's 1 % scale (a 2.7k copy swapped a leg); production meshes go to 30k.
+  // more than the vote's 1 % scale (a 2.7k copy swapped a leg); production meshes go to 60k.
   small.prepare.skeleton.max_input_vertices = mesh.n_vertices() - 1;
   const PreparedShape P = prepare_shape(mesh, small.prepare);
   EXPECT_TRUE(mentions(P.messages, "decimated copy"));

@@ -36,10 +36,11 @@ struct SkeletonOptions {
   int proxy_target_vertices = 3000;        ///< decimate each proxy to about this many vertices (0 = never); default 3000
   /// A mesh with more vertices is first decimated to half this many (`decimate_tracked_frame_free`)
   /// and its skeleton extracted from that copy, the vertex map composed back to the input; 0 =
-  /// never. Default 60000, above every benchmark mesh (TOSCA's largest: 52565 vertices), so only
-  /// production-size meshes (sculpts, scans) are affected. `prepare_shape` runs its surface stages
-  /// on the same copy.
-  int max_input_vertices = 60000;
+  /// never. Default 120000: TOSCA's figures (up to 52565 vertices), and the harness's composites of
+  /// two of them (105130), keep every vertex; a copy of 30k vertices cost two of the four
+  /// composites of michael correct matches (docs/changelog.md, session 13). `prepare_shape` runs
+  /// its surface stages on the same copy.
+  int max_input_vertices = 120000;
   double decimation_max_aspect = 5.0;      ///< refuse decimation collapses creating triangles of higher aspect ratio; default 5
   int max_hole_edges = 400;                ///< holes with more boundary edges go to the level-set path; default 400
   double level_set_voxel_ratio = 1.0 / 150.0;  ///< voxel size of the level-set proxy, × D; default 1/150
