@@ -108,6 +108,29 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
   }
 }
 
+// Preparation options of symcorr.prepare's arguments (mode, switches, named options, progress).
+PrepareOptions prepare_options_from(const std::string& mode, bool symmetry, bool diagnosis, const py::dict& options,
+                                    const py::object& progress) {
+  MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
+  apply_prepare_options(o.prepare, options);
+  o.prepare.progress = progress_from(progress);  // also checks for Ctrl-C
+  return o.prepare;
+}
+
+// (shape, read from the cache, note) of `prepare(cache, &hit, &note)`, without the GIL.
+template <class Prepare>
+py::tuple through_cache(const std::string& cache_dir, const Prepare& prepare) {
+  bool hit = false;
+  std::string note;
+  std::shared_ptr<PreparedShape> shape;
+  {
+    py::gil_scoped_release release;
+    const PreparedShapeCache cache(cache_dir);
+    shape = std::make_shared<PreparedShape>(prepare(cache, &hit, &note));
+  }
+  return py::make_tuple(shape, hit, note);
+}
+
 // Entry (a, b, c) of a #F³ feature-triple table of `s` (0 when the table is absent).
 double triple_entry(const PreparedShape& s, const std::vector<double>& table, int a, int b, int c) {
   const int F = s.n_features();
@@ -231,18 +254,10 @@ void bind_match(py::module_& m) {
          const Skeleton* skeleton, bool symmetry, bool diagnosis, const std::string& name, const py::object& progress,
          const py::dict& options) {
         const TriangleMesh mesh = mesh_from_arrays(V, F);
-        MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
-        apply_prepare_options(o.prepare, options);
-        o.prepare.progress = progress_from(progress);
-        bool hit = false;
-        std::string note;
-        std::shared_ptr<PreparedShape> shape;
-        {
-          py::gil_scoped_release release;
-          const PreparedShapeCache cache(cache_dir);
-          shape = std::make_shared<PreparedShape>(cache.prepare(mesh, o.prepare, skeleton, name, &hit, &note));
-        }
-        return py::make_tuple(shape, hit, note);
+        const PrepareOptions o = prepare_options_from(mode, symmetry, diagnosis, options, progress);
+        return through_cache(cache_dir, [&](const PreparedShapeCache& cache, bool* hit, std::string* note) {
+          return cache.prepare(mesh, o, skeleton, name, hit, note);
+        });
       },
       py::arg("vertices"), py::arg("faces"), py::arg("cache_dir"), py::arg("mode") = "thesis",
       py::arg("skeleton") = nullptr, py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",
@@ -251,18 +266,10 @@ void bind_match(py::module_& m) {
       "_prepare_file_cached",
       [](const std::string& path, const std::string& cache_dir, const std::string& mode, const Skeleton* skeleton,
          bool symmetry, bool diagnosis, const std::string& name, const py::object& progress, const py::dict& options) {
-        MatchOptions o = options_from(mode, true, true, symmetry, diagnosis, 1, {});
-        apply_prepare_options(o.prepare, options);
-        o.prepare.progress = progress_from(progress);
-        bool hit = false;
-        std::string note;
-        std::shared_ptr<PreparedShape> shape;
-        {
-          py::gil_scoped_release release;
-          const PreparedShapeCache cache(cache_dir);
-          shape = std::make_shared<PreparedShape>(cache.prepare_file(path, o.prepare, skeleton, name, &hit, &note));
-        }
-        return py::make_tuple(shape, hit, note);
+        const PrepareOptions o = prepare_options_from(mode, symmetry, diagnosis, options, progress);
+        return through_cache(cache_dir, [&](const PreparedShapeCache& cache, bool* hit, std::string* note) {
+          return cache.prepare_file(path, o, skeleton, name, hit, note);
+        });
       },
       py::arg("path"), py::arg("cache_dir"), py::arg("mode") = "thesis", py::arg("skeleton") = nullptr,
       py::arg("symmetry") = true, py::arg("diagnosis") = true, py::arg("name") = "",

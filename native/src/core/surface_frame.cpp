@@ -1,5 +1,7 @@
 #include "symcorr/core/surface_frame.h"
 
+#include <limits>
+
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 
@@ -94,6 +96,29 @@ SurfaceFrame surface_frame(const TriangleMesh& mesh) {
   }
   frame.axes = R;
   return frame;
+}
+
+UnitFrameCopy unit_frame_copy(const TriangleMesh& mesh, double grid) {
+  UnitFrameCopy c;
+  c.frame = surface_frame(mesh);
+  const Eigen::MatrixXd L = c.frame.to_local(mesh.V);
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
+  Eigen::RowVector3d hi = -lo;
+  for (int f = 0; f < mesh.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k) {
+      lo = lo.cwiseMin(L.row(mesh.F(f, k)));
+      hi = hi.cwiseMax(L.row(mesh.F(f, k)));
+    }
+  const double D = (hi - lo).norm();
+  c.mesh = mesh;
+  if (!(D > 0.0) || !std::isfinite(D)) return c;
+  c.lo = lo;
+  c.scale = D;
+  c.mesh.V = (((L.rowwise() - lo) / D).array() / grid).round() * grid;
+  for (Eigen::Index i = 0; i < c.mesh.V.size(); ++i)
+    if (!std::isfinite(c.mesh.V.data()[i])) c.mesh.V.data()[i] = 0.0;  // unreferenced vertices far away
+  c.ok = true;
+  return c;
 }
 
 }  // namespace symcorr

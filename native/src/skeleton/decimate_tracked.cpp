@@ -309,30 +309,16 @@ DecimatedMesh decimate_tracked(const TriangleMesh& mesh, int target_vertices, do
 DecimatedMesh decimate_tracked_frame_free(const TriangleMesh& mesh, int target_vertices, double max_aspect_ratio,
                                           const std::function<void(double)>& progress) {
   if (target_vertices <= 0 || mesh.n_vertices() <= target_vertices) return identity_result(mesh);
-  const SurfaceFrame frame = surface_frame(mesh);
-  const Eigen::MatrixXd L = frame.to_local(mesh.V);
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::RowVector3d hi = -lo;
-  for (int f = 0; f < mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      lo = lo.cwiseMin(L.row(mesh.F(f, k)));
-      hi = hi.cwiseMax(L.row(mesh.F(f, k)));
-    }
-  const double D = (hi - lo).norm();
-  if (!(D > 0.0) || !std::isfinite(D)) return decimate_tracked(mesh, target_vertices, max_aspect_ratio, progress);
-  constexpr double kGrid = 1.0 / (1 << 20);
-  TriangleMesh unit = mesh;
-  unit.V = (((L.rowwise() - lo) / D).array() / kGrid).round() * kGrid;
-  for (Eigen::Index i = 0; i < unit.V.size(); ++i)
-    if (!std::isfinite(unit.V.data()[i])) unit.V.data()[i] = 0.0;  // unreferenced vertices
-  DecimatedMesh d = decimate_tracked(unit, target_vertices, max_aspect_ratio, progress);
+  const UnitFrameCopy unit = unit_frame_copy(mesh);
+  if (!unit.ok) return decimate_tracked(mesh, target_vertices, max_aspect_ratio, progress);
+  DecimatedMesh d = decimate_tracked(unit.mesh, target_vertices, max_aspect_ratio, progress);
   // Back to the input's coordinates: each output vertex is the input vertex at its position.
   std::vector<int> origin(d.mesh.n_vertices(), -1);
   for (int v = 0; v < mesh.n_vertices(); ++v) {
     const int o = d.vertex_map[v];
-    if (o >= 0 && origin[o] < 0 && unit.V.row(v) == d.mesh.V.row(o)) origin[o] = v;
+    if (o >= 0 && origin[o] < 0 && unit.mesh.V.row(v) == d.mesh.V.row(o)) origin[o] = v;
   }
-  const Eigen::MatrixXd world = frame.to_world((d.mesh.V * D).rowwise() + lo);
+  const Eigen::MatrixXd world = unit.to_world(d.mesh.V);
   for (int o = 0; o < d.mesh.n_vertices(); ++o)
     if (origin[o] >= 0) d.mesh.V.row(o) = mesh.V.row(origin[o]);
     else d.mesh.V.row(o) = world.row(o);

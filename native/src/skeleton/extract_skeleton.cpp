@@ -309,25 +309,12 @@ SkeletonResult extract_skeleton(const TriangleMesh& mesh, const SkeletonOptions&
   const MeshReport report = validate_mesh(mesh);  // throws on unusable input
   const double D = report.bbox_diagonal;
   if (!(D > 0.0) || !std::isfinite(D)) return extract_skeleton_normalized(mesh, opt);
-  const SurfaceFrame frame = surface_frame(mesh);
-  const Eigen::MatrixXd L = frame.to_local(mesh.V);
-  Eigen::RowVector3d lo = Eigen::RowVector3d::Constant(std::numeric_limits<double>::infinity());
-  Eigen::RowVector3d hi = -lo;
-  for (int f = 0; f < mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) {
-      lo = lo.cwiseMin(L.row(mesh.F(f, k)));
-      hi = hi.cwiseMax(L.row(mesh.F(f, k)));
-    }
-  const double DL = (hi - lo).norm();
-  if (!(DL > 0.0) || !std::isfinite(DL)) return extract_skeleton_normalized(mesh, opt);
-  TriangleMesh unit = mesh;
-  unit.V = (((L.rowwise() - lo) / DL).array() / kQuantization).round() * kQuantization;
-  for (Eigen::Index i = 0; i < unit.V.size(); ++i)
-    if (!std::isfinite(unit.V.data()[i])) unit.V.data()[i] = 0.0;  // unreferenced vertices far away
-  SkeletonResult res = extract_skeleton_normalized(unit, opt);
-  res.skeleton.positions = frame.to_world((res.skeleton.positions * DL).rowwise() + lo);
-  res.skeleton.radius *= DL;
-  for (auto& c : res.components) c.area *= DL * DL;
+  const UnitFrameCopy unit = unit_frame_copy(mesh, kQuantization);
+  if (!unit.ok) return extract_skeleton_normalized(mesh, opt);
+  SkeletonResult res = extract_skeleton_normalized(unit.mesh, opt);
+  res.skeleton.positions = unit.to_world(res.skeleton.positions);
+  res.skeleton.radius *= unit.scale;
+  for (auto& c : res.components) c.area *= unit.scale * unit.scale;
   res.mesh_report = report;
   return res;
 }

@@ -36,4 +36,24 @@ struct SurfaceFrame {
 /// area do not count; a mesh without area gets the identity frame at the vertices' mean.
 SurfaceFrame surface_frame(const TriangleMesh& mesh);
 
+/// A mesh in its surface frame, in bounding-box units, snapped to a grid: the working copy of the
+/// steps that must not depend on where the mesh stands (`extract_skeleton`, the frame-free
+/// decimation). `local = (frame.to_local(world) − lo) / scale`.
+struct UnitFrameCopy {
+  TriangleMesh mesh;                                  ///< the copy (same vertices and faces)
+  SurfaceFrame frame;                                 ///< the input surface's frame
+  Eigen::RowVector3d lo = Eigen::RowVector3d::Zero(); ///< lower corner of the faces' box in the frame
+  double scale = 1.0;                                 ///< that box's diagonal
+  bool ok = false;                                    ///< false when the box is empty or not finite
+  /// Rows of copy coordinates back in the input's world.
+  Eigen::MatrixXd to_world(const Eigen::MatrixXd& unit) const {
+    return frame.to_world((unit * scale).rowwise() + lo);
+  }
+};
+
+/// \brief The copy of `mesh` in its surface frame, (L − lo) / diagonal of the faces' bounding box,
+/// snapped to multiples of `grid` (rotated, moved and scaled copies of a mesh give the same copy,
+/// but for coordinates on a grid boundary). Unreferenced non-finite vertices become 0.
+UnitFrameCopy unit_frame_copy(const TriangleMesh& mesh, double grid = 1.0 / (1 << 20));
+
 }  // namespace symcorr
