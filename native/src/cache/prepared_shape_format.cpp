@@ -209,6 +209,7 @@ void put(ArchiveWriter& w, const PreparedShape& s) {
   w.vec(s.handedness);
   w.bools(s.orientation_node);
   w.vec(s.root_handedness);
+  w.vec(s.limb_bend);
   w.boolean(s.canonical_form_decided);
   w.boolean(s.oriented);
   w.boolean(s.orientation_flipped);
@@ -245,6 +246,7 @@ void get(ArchiveReader& r, PreparedShape& s) {
   s.handedness = r.vec<double>();
   s.orientation_node = r.bools();
   s.root_handedness = r.vec<double>();
+  s.limb_bend = r.vec<double>();
   s.canonical_form_decided = r.boolean();
   s.oriented = r.boolean();
   s.orientation_flipped = r.boolean();
@@ -280,6 +282,7 @@ void check_consistent(const PreparedShape& s) {
     if (m->rows() != static_cast<Eigen::Index>(nf) || m->cols() != static_cast<Eigen::Index>(nf)) fail("path tables");
   if (s.handedness.size() != nf * nf * nf || s.root_handedness.size() != nf * nf * nf) fail("handedness");
   if (s.orientation_node.size() != nf) fail("orientation nodes");
+  if (!s.limb_bend.empty() && s.limb_bend.size() != nf) fail("limb bends");
   if (s.ic && s.ic->size() != static_cast<int>(nf)) fail("fuzzy-geodesic table");
   if (s.embedding.positions.rows() != static_cast<Eigen::Index>(nn)) fail("embedding");
 }

@@ -79,6 +79,7 @@ std::string match_to_json(const PreparedShape& P, const PreparedShape& Q, const 
                 {"sa_initial_paths", r.sa.initial_paths}, {"sa_work", r.sa.work}, {"icd", r.sa.icd},
                 {"orientation_agree", r.orientation_agree}, {"orientation_disagree", r.orientation_disagree},
                 {"root_agree", r.root_agree}, {"root_disagree", r.root_disagree},
+                {"limb_agree", r.limb_agree}, {"limb_disagree", r.limb_disagree},
                 {"sides_undecided", r.sides_undecided}};
   j["messages"] = r.messages;
   json t = json::object();

@@ -1,5 +1,7 @@
 #include "symcorr/pipeline/match.h"
 
+#include "symcorr/features/limb_bend.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -43,7 +45,7 @@ namespace {
 // `root_disagree` (limbs' roots) and `sides_undecided` of `r.matches`.
 void count_orientation_support(const PreparedShape& P, const PreparedShape& Q, const SearchOptions& so,
                                MatchResult& r) {
-  if (!P.oriented || !Q.oriented || P.handedness.empty() || Q.handedness.empty()) return;
+  const bool triples = P.oriented && Q.oriented && !P.handedness.empty() && !Q.handedness.empty();
   std::vector<std::pair<int, int>> ends;
   for (const auto& m : r.matches)
     if (m.source < static_cast<int>(P.orientation_node.size()) && P.orientation_node[m.source] &&
@@ -59,22 +61,33 @@ void count_orientation_support(const PreparedShape& P, const PreparedShape& Q, c
           disagree += vote < 0;
         }
   };
-  count(false, r.orientation_agree, r.orientation_disagree);
-  if (!P.root_handedness.empty() && !Q.root_handedness.empty()) count(true, r.root_agree, r.root_disagree);
+  if (triples) count(false, r.orientation_agree, r.orientation_disagree);
+  if (triples && !P.root_handedness.empty() && !Q.root_handedness.empty()) count(true, r.root_agree, r.root_disagree);
   std::vector<bool> matched(P.n_features(), false);
   for (const auto& m : r.matches) matched[m.source] = true;
   bool pair_matched = false;
   for (int f = 0; f < P.n_features(); ++f)
     if (matched[f] && f < static_cast<int>(P.partner.size()) && P.partner[f] > f && matched[P.partner[f]])
       pair_matched = true;
-  // The canonical forms are the evidence that holds across poses; the roots decide where they are
-  // silent but are right far less often (docs/engine.md, "Left and right").
-  r.sides_undecided = pair_matched && r.orientation_agree <= r.orientation_disagree;
+  for (const auto& m : r.matches) {
+    const double a = m.source < static_cast<int>(P.limb_bend.size()) ? P.limb_bend[m.source] : 0.0;
+    const double b = m.target < static_cast<int>(Q.limb_bend.size()) ? Q.limb_bend[m.target] : 0.0;
+    if (std::abs(a) < kLimbBendMinChirality || std::abs(b) < kLimbBendMinChirality) continue;
+    ((a > 0) == (b > 0) ? r.limb_agree : r.limb_disagree)++;
+  }
+  // The limbs' bends are the evidence that holds across poses, then the canonical forms; the roots
+  // decide where both are silent but are right far less often (docs/engine.md, "Left and right").
+  if (!triples && r.limb_agree + r.limb_disagree == 0) return;  // nothing to go by: not flagged (as before)
+  r.sides_undecided = pair_matched && (r.limb_agree + r.limb_disagree > 0
+                                           ? r.limb_agree <= r.limb_disagree
+                                           : r.orientation_agree <= r.orientation_disagree);
   if (r.sides_undecided)
-    r.messages.push_back("left and right are uncertain: " + std::to_string(r.orientation_agree) +
-                         " triples of matched ends support the sides in the surfaces' canonical forms, " +
-                         std::to_string(r.orientation_disagree) + " oppose them (limbs' roots: " +
-                         std::to_string(r.root_agree) + " / " + std::to_string(r.root_disagree) +
+    r.messages.push_back("left and right are uncertain: " + std::to_string(r.limb_agree) + " matched limbs' bends and " +
+                         std::to_string(r.orientation_agree) +
+                         " triples of matched ends in the surfaces' canonical forms support the sides, " +
+                         std::to_string(r.limb_disagree) + " and " + std::to_string(r.orientation_disagree) +
+                         " oppose them (limbs' roots: " + std::to_string(r.root_agree) + " / " +
+                         std::to_string(r.root_disagree) +
                          "); the sides may be swapped (check a limb before transferring)");
 }
 

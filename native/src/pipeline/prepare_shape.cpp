@@ -9,6 +9,7 @@
 #include "symcorr/core/exceptions.h"
 #include "symcorr/core/option_checks.h"
 #include "symcorr/embedding/oriented_canonical_form.h"
+#include "symcorr/features/limb_bend.h"
 #include "symcorr/geodesics/heat_method.h"
 #include "symcorr/geodesics/skeleton_geodesics.h"
 #include "symcorr/skeleton/decimate_tracked.h"
@@ -461,6 +462,9 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
           put_triple(fa, fb, fc, h);
         }
   }
+  // The limbs' sides from their distal bends: skeleton positions only, so neither the surface
+  // orientation nor the canonical forms play a part.
+  S.limb_bend = limb_bend_chirality(sk, S.features, S.partner);
   report_progress(opt.progress, "prepare", 1.0);
   return S;
 }

@@ -52,6 +52,8 @@ struct MatchResult {
   int orientation_disagree = 0;
   int root_agree = 0;     ///< the same with the limbs' roots' chirality (`PreparedShape::root_handedness`)
   int root_disagree = 0;  ///< see `root_agree`
+  int limb_agree = 0;     ///< matched paired ends whose limb bends (features/limb_bend.h) say the same side
+  int limb_disagree = 0;  ///< ... the other side
   /// The result matches both features of a symmetric pair and no more canonical-form triples
   /// support its sides than oppose them: left and right rest on the limbs' roots or on the ICD
   /// alone and may be swapped (a message says so). On the validation half such results hold half

@@ -59,6 +59,9 @@ struct PreparedShape {
   /// and thresholded like `handedness`. Extrinsic, but the roots sit on the body, which poses move
   /// little. See `SearchOptions::orientation_roots_when_undecided`.
   std::vector<double> root_handedness;
+  /// #F side of each paired end's limb from the bend of its far end (`limb_bend_chirality`,
+  /// features/limb_bend.h); 0 for other features and straight limbs.
+  std::vector<double> limb_bend;
   bool canonical_form_decided = false;       ///< every canonical form of the shape is decided
   bool oriented = true;                      ///< false when the surface orientation could not be made consistent
   bool orientation_flipped = false;          ///< the mesh was inward-facing; handedness was negated
