@@ -489,7 +489,7 @@ class Runner:
             row["match_ms"] = 1000.0 * (time.perf_counter() - tm)
             row["match_timings_ms"] = res.get("timings_ms", {})
             st = res.get("stats", {})
-            row["stats"] = {k: st.get(k) for k in ("budget_hit", "work_budget_hit", "work", "icd_terms", "sa_work", "orientation_agree", "orientation_disagree", "sides_undecided", "tree_nodes_visited", "candidates", "icd",
+            row["stats"] = {k: st.get(k) for k in ("budget_hit", "work_budget_hit", "work", "icd_terms", "sa_work", "orientation_agree", "orientation_disagree", "limb_agree", "limb_disagree", "sides_undecided", "tree_nodes_visited", "candidates", "icd",
                                                     "sa_iterations", "sa_accepted", "sa_initial_paths")}
             row["messages"] = list(res.get("messages", []))
             src, tgt = res["source"], res["target"]
