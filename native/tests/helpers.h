@@ -50,4 +50,12 @@ inline std::string write_temp(const std::string& name, const std::string& text) 
   return p;
 }
 
+/// Mirror image of a mesh about the plane `axis` = 0 with the winding reversed (still outward-facing).
+inline TriangleMesh mirrored(const TriangleMesh& m, int axis = 0) {
+  TriangleMesh r = m;
+  r.V.col(axis) = -r.V.col(axis);
+  r.F.col(1).swap(r.F.col(2));
+  return r;
+}
+
 }  // namespace symcorr::test

@@ -6,17 +6,13 @@
 
 #include "symcorr/shapes/procedural.h"
 
+#include "helpers.h"
+
 using namespace symcorr;
 
 namespace {
 
-// Mirror image about the plane `axis` = 0 with the winding reversed (still outward-facing).
-TriangleMesh mirrored(const TriangleMesh& m, int axis) {
-  TriangleMesh r = m;
-  r.V.col(axis) = -r.V.col(axis);
-  r.F.col(1).swap(r.F.col(2));
-  return r;
-}
+using test::mirrored;
 
 // A rigid motion: rotation about z by 0.7 rad and a translation.
 TriangleMesh moved(const TriangleMesh& m) {

@@ -6,18 +6,13 @@
 
 #include "symcorr/pipeline/match.h"
 #include "symcorr/shapes/procedural.h"
+#include "helpers.h"
 
 using namespace symcorr;
 
 namespace {
 
-// Mirror image about x = 0 with the winding reversed (still outward-facing).
-TriangleMesh mirrored(const TriangleMesh& m) {
-  TriangleMesh r = m;
-  r.V.col(0) = -r.V.col(0);
-  r.F.col(1).swap(r.F.col(2));
-  return r;
-}
+using test::mirrored;
 
 TriangleMesh turned(const TriangleMesh& m) {
   TriangleMesh r = m;

@@ -6,19 +6,14 @@
 
 #include "symcorr/io/match_json.h"
 #include "symcorr/shapes/procedural.h"
+#include "helpers.h"
 #include "prepared_shapes.h"
 
 using namespace symcorr;
 
 namespace {
 
-// Mirror image of a mesh about x = 0 with the winding reversed (still outward-facing).
-TriangleMesh mirrored(const TriangleMesh& m) {
-  TriangleMesh r = m;
-  r.V.col(0) = -r.V.col(0);
-  r.F.col(1).swap(r.F.col(2));
-  return r;
-}
+using test::mirrored;
 
 const PreparedShape& humanoid() { return test::prepared_humanoid(); }
 
