@@ -481,3 +481,25 @@ def test_results_are_kept_by_identity_and_per_ordered_pair(addon):
     assert back is not None and again is not None
     assert again["matches"] == forward["matches"]
     assert len([o for o in bpy.data.objects if o.get("symcorr_role") == "links"]) == 2
+
+
+def test_the_cache_folder_of_the_panel_prepares_each_shape_once(addon, tmp_path):
+    """With a Cache folder set, a shape prepared once (in this file or another, or by `symcorr
+    prepare`) is read back: new objects of the same mesh get their skeleton from the cache."""
+    import bpy
+
+    engine = __import__(addon.__name__ + ".engine", fromlist=["engine"])
+    bpy.context.scene.symcorr.cache_dir = str(tmp_path / "cache")
+    try:
+        a, b = _match_pair(translate=False)
+        first = json.loads(b["symcorr_match"])["matches"]
+        assert len(list((tmp_path / "cache").glob("*.symprep"))) == 1  # A and B are one mesh
+        engine.clear_cache()
+        bpy.ops.wm.read_homefile(use_empty=True)
+        bpy.context.scene.symcorr.cache_dir = str(tmp_path / "cache")
+        a, b = _match_pair(translate=False)
+        assert "skeleton read from the cache" in bpy.context.scene.symcorr.last_message
+        assert "A.skeleton" in bpy.data.objects  # the skeleton object comes from the cache entry
+        assert json.loads(b["symcorr_match"])["matches"] == first
+    finally:
+        bpy.context.scene.symcorr.cache_dir = ""

@@ -99,18 +99,33 @@ def ensure_skeleton(mesh_obj, V, F, progress_cb=None):
     return s, f"'{mesh_obj.name}': skeleton extracted ({s.n_nodes} nodes)"
 
 
-def prepared_shape(mesh_obj, mode="thesis", progress=None):
-    """PreparedShape of a mesh object (cached); returns ``(prepared, notes)``."""
+def cache_folder(settings=None):
+    """The prepared-shape cache in use: the headless ``--cache`` folder, else the panel's
+    ``Cache folder`` (blend-relative paths resolved), else None."""
+    if DISK_CACHE:
+        return DISK_CACHE
+    folder = getattr(settings, "cache_dir", "") if settings is not None else ""
+    if not folder:
+        return None
+    import bpy
+
+    return bpy.path.abspath(folder)
+
+
+def prepared_shape(mesh_obj, mode="thesis", progress=None, cache=None):
+    """PreparedShape of a mesh object (cached in memory, and in the folder ``cache`` when given);
+    returns ``(prepared, notes)``."""
     sc = module()
     V, F = mesh_data.mesh_arrays(mesh_obj)
     cb = progress.callback() if progress is not None else None
-    if DISK_CACHE and skeleton_object.skeleton_object_of(mesh_obj) is None:
-        return _prepared_through_disk_cache(sc, mesh_obj, V, F, mode, cb)
+    cache = cache or DISK_CACHE
+    if cache and skeleton_object.skeleton_object_of(mesh_obj) is None:
+        return _prepared_through_disk_cache(sc, mesh_obj, V, F, mode, cb, cache)
     skeleton, note = ensure_skeleton(mesh_obj, V, F, cb)
     key = _key(V, F, skeleton, mode)
     if key in _CACHE:
         return _CACHE[key], [note] if note else []
-    prepared = sc.prepare((V, F), mode=mode, skeleton=skeleton, name=mesh_obj.name, progress=cb, cache=DISK_CACHE)
+    prepared = sc.prepare((V, F), mode=mode, skeleton=skeleton, name=mesh_obj.name, progress=cb, cache=cache)
     _CACHE[key] = prepared
     while len(_CACHE) > _CACHE_SIZE:
         _CACHE.pop(next(iter(_CACHE)))
@@ -119,7 +134,7 @@ def prepared_shape(mesh_obj, mode="thesis", progress=None):
     return prepared, notes
 
 
-def _prepared_through_disk_cache(sc, mesh_obj, V, F, mode, cb):
+def _prepared_through_disk_cache(sc, mesh_obj, V, F, mode, cb, cache):
     """A mesh object without a skeleton object, with the disk cache on: the cache entry of the
     mesh as extracted (skeleton included) is read, or the shape is extracted, prepared and stored;
     its skeleton then becomes the object's skeleton object, as an extraction would."""
@@ -127,7 +142,7 @@ def _prepared_through_disk_cache(sc, mesh_obj, V, F, mode, cb):
 
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        prepared = sc.prepare((V, F), mode=mode, name=mesh_obj.name, progress=cb, cache=DISK_CACHE)
+        prepared = sc.prepare((V, F), mode=mode, name=mesh_obj.name, progress=cb, cache=cache)
     skeleton_object.write_skeleton_object(mesh_obj, prepared.skeleton)
     _CACHE[_key(V, F, prepared.skeleton, mode)] = prepared
     read = "cache_read" in prepared.timings_ms
@@ -150,9 +165,9 @@ def match_objects(source, target, settings, context=None):
     progress = Progress(context, [("prepare source", 45), ("prepare target", 45), ("match", 10)])
     try:
         progress.begin_step(0)
-        P, notes_p = prepared_shape(source, mode, progress)
+        P, notes_p = prepared_shape(source, mode, progress, cache_folder(settings))
         progress.begin_step(1)
-        Q, notes_q = prepared_shape(target, mode, progress)
+        Q, notes_q = prepared_shape(target, mode, progress, cache_folder(settings))
         progress.begin_step(2)
         tolerances = {}
         if settings.custom_tolerances:  # otherwise the engine's defaults (docs/engine.md)

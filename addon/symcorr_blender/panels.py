@@ -86,6 +86,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
         row.prop(settings, "partial")
         row.prop(settings, "orientation")
         box.prop(settings, "max_tree_nodes")
+        box.prop(settings, "cache_dir")
         box.prop(settings, "custom_tolerances")
         if settings.custom_tolerances:
             col = box.column(align=True)

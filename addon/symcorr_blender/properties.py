@@ -43,6 +43,9 @@ class SymCorrSettings(bpy.types.PropertyGroup):
     path_length_tolerance: FloatProperty(name="Path length", default=0.5, min=0.0, max=10.0)
     path_radius_tolerance: FloatProperty(name="Path radius", default=0.6, min=0.0, max=10.0)
     rotation_distortion_tolerance: FloatProperty(name="Rotation distortion", default=1.5, min=0.0, max=10.0)
+    cache_dir: StringProperty(name="Cache folder", subtype='DIR_PATH', default="",
+                              description="Prepared-shape cache shared with 'symcorr prepare' and 'symcorr batch': a "
+                                          "shape found there is neither extracted nor prepared again (empty: none)")
     draw_after_match: BoolProperty(name="Draw links after matching", default=True)
     show_labels: BoolProperty(name="Labels", default=False, description="Number each link with a text object")
     show_structure: BoolProperty(name="Show structure", default=True, update=_toggle_structure)
