@@ -37,9 +37,9 @@ struct SkeletonOptions {
   /// A mesh with more vertices is first decimated to half this many (`decimate_tracked_frame_free`)
   /// and its skeleton extracted from that copy, the vertex map composed back to the input; 0 =
   /// never. Default 120000: TOSCA's figures (up to 52565 vertices), and the harness's composites of
-  /// two of them (105130), keep every vertex; a copy of 30k vertices cost two of the four
-  /// composites of michael correct matches (docs/changelog.md, session 13). `prepare_shape` runs
-  /// its surface stages on the same copy.
+  /// two of them (105130), keep every vertex; a coarser copy (30k vertices) moves the geodesic
+  /// distance profiles by more than the vote's 1 % scale and loses correct matches on them
+  /// (docs/changelog.md). `prepare_shape` runs its surface stages on the same copy.
   int max_input_vertices = 120000;
   double decimation_max_aspect = 5.0;      ///< refuse decimation collapses creating triangles of higher aspect ratio; default 5
   int max_hole_edges = 400;                ///< holes with more boundary edges go to the level-set path; default 400
