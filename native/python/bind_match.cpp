@@ -223,6 +223,18 @@ void bind_match(py::module_& m) {
       .def_readonly("core_share", &PreparedShape::core_share, "core-path length / skeleton length")
       .def_readonly("path_length", &PreparedShape::path_length, "#F×#F normalized skeleton path lengths (eq. 3.3)")
       .def_readonly("path_radius", &PreparedShape::path_radius, "#F×#F normalized mean path radii (eq. 3.4)")
+      .def_readonly("limb_bend", &PreparedShape::limb_bend,
+                    "#F side of each paired end's limb from its distal bend (0: undecided or unpaired)")
+      .def_property_readonly(
+          "side_relation",
+          [](const PreparedShape& s) {
+            const int m = s.n_features();
+            Eigen::MatrixXi r(m, m);
+            for (int a = 0; a < m; ++a)
+              for (int b = 0; b < m; ++b) r(a, b) = s.side(a, b);
+            return r;
+          },
+          "#F×#F: +1 same side of the body, -1 opposite sides, 0 unknown (features/side_relation.h)")
       .def_readonly("distance_profile", &PreparedShape::distance_profile,
                     "#F×bins geodesic distance profile of each feature's surface vertex (features/distance_profile.h)")
       .def_property_readonly("messages", [](const PreparedShape& s) { return s.messages; })

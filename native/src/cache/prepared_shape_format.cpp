@@ -210,6 +210,7 @@ void put(ArchiveWriter& w, const PreparedShape& s) {
   w.bools(s.orientation_node);
   w.vec(s.root_handedness);
   w.vec(s.limb_bend);
+  w.vec(s.side_relation);
   w.boolean(s.canonical_form_decided);
   w.boolean(s.oriented);
   w.boolean(s.orientation_flipped);
@@ -247,6 +248,7 @@ void get(ArchiveReader& r, PreparedShape& s) {
   s.orientation_node = r.bools();
   s.root_handedness = r.vec<double>();
   s.limb_bend = r.vec<double>();
+  s.side_relation = r.vec<signed char>();
   s.canonical_form_decided = r.boolean();
   s.oriented = r.boolean();
   s.orientation_flipped = r.boolean();
@@ -283,6 +285,7 @@ void check_consistent(const PreparedShape& s) {
   if (s.handedness.size() != nf * nf * nf || s.root_handedness.size() != nf * nf * nf) fail("handedness");
   if (s.orientation_node.size() != nf) fail("orientation nodes");
   if (!s.limb_bend.empty() && s.limb_bend.size() != nf) fail("limb bends");
+  if (!s.side_relation.empty() && s.side_relation.size() != nf * nf) fail("side relations");
   if (s.ic && s.ic->size() != static_cast<int>(nf)) fail("fuzzy-geodesic table");
   if (s.embedding.positions.rows() != static_cast<Eigen::Index>(nn)) fail("embedding");
 }

@@ -1,6 +1,7 @@
 #include "symcorr/pipeline/match.h"
 
 #include "symcorr/features/limb_bend.h"
+#include "symcorr/search/side_consistency.h"
 
 #include <algorithm>
 #include <cmath>
@@ -131,7 +132,11 @@ MatchResult match_prepared(const PreparedShape& P, const PreparedShape& Q, const
     }
     SAOptions sa = o.sa;
     if (!sa.progress) sa.progress = o.progress;
-    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, sa)
+    // Merged paths keep the sides each path was tested for (search/side_consistency.h).
+    const CorrespondenceFilter same_sides = [&](const std::vector<std::pair<int, int>>& pairs) {
+      return sides_consistent(P, Q, pairs);
+    };
+    r.sa = o.mode == MatchMode::Thesis ? sa_iteration(sr.candidates, v, *P.ic, *Q.ic, sa, same_sides)
                                        : greedy_selection(v, *P.ic, *Q.ic, sa);
     if (r.sa.work_budget_hit)
       r.messages.push_back("SA iteration stopped at its work budget (" + std::to_string(o.sa.max_work) +

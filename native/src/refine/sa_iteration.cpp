@@ -69,8 +69,10 @@ void finish(SAResult& r, const Eigen::MatrixXd& votes, const SAOptions& o) {
 }  // namespace
 
 SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v, const IntersectionConfiguration& a,
-                      const IntersectionConfiguration& b, const SAOptions& o) {
+                      const IntersectionConfiguration& b, const SAOptions& o,
+                      const CorrespondenceFilter& admissible) {
   SAResult r;
+  auto allowed = [&](const Correspondence& c) { return !admissible || admissible(c.pairs()); };
   const int m = static_cast<int>(v.votes.rows()), n = static_cast<int>(v.votes.cols());
   if (v.electors.empty() || v.votes.maxCoeff() <= 0) return r;
   const Eigen::MatrixXd vhat = v.votes / v.votes.maxCoeff();
@@ -105,7 +107,7 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
     ++tried;
     charge(alt);
     const double g_alt = global_score(alt, vhat, v.median_icd, a, b, nullptr);
-    if (k == 0 || g_alt >= g) {
+    if (g_alt >= g && allowed(alt)) {
       cur = alt;
       g = g_alt;
       in_use[id] = true;
@@ -140,7 +142,7 @@ SAResult sa_iteration(const std::vector<Candidate>& cands, const VotingResult& v
       if (in_use[id] && id != weakest) alt.add_path(cands[id], id);
     charge(alt);
     const double g_alt = global_score(alt, vhat, v.median_icd, a, b, nullptr);
-    if (g_alt > g) {
+    if (g_alt > g && allowed(alt)) {
       cur = alt;
       g = g_alt;
       in_use[trial] = true;

@@ -11,6 +11,7 @@
 #include <queue>
 
 #include "pruning_tests.h"
+#include "symcorr/search/side_consistency.h"
 #include "symcorr/voting/incremental_icd.h"
 
 namespace symcorr {
@@ -232,6 +233,8 @@ struct Searcher {
       used_q ^= bit(q);
       if (path_icd) path_icd->truncate(ctx.matched.size());
       ctx.matched.push_back({p, q});
+      std::vector<char> decided_before = std::move(ctx.decided);
+      ctx.decided = decided_sides(ctx.P, ctx.Q, ctx.matched);
       const int reachable = reachable_matches(level + 1);
       if (match_bound_cuts(reachable))
         ++res.stats.pruned[static_cast<int>(PruneTest::Bound)];
@@ -240,6 +243,7 @@ struct Searcher {
       else
         dfs(level + 1);
       ctx.matched.pop_back();
+      ctx.decided = std::move(decided_before);
       used_q ^= bit(q);
       ctx.match_of_p[p] = -1;
       ctx.match_of_q[q] = -1;
@@ -284,6 +288,7 @@ std::vector<PairVerdict> explain_correspondence(const PreparedShape& P, const Pr
     s.ctx.match_of_p[p] = q;
     s.ctx.match_of_q[q] = p;
     s.ctx.matched.push_back({p, q});
+    s.ctx.decided = decided_sides(P, Q, s.ctx.matched);
   }
   return out;
 }

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "symcorr/features/limb_bend.h"
+#include "symcorr/search/side_consistency.h"
 
 namespace symcorr::detail {
 
@@ -248,18 +248,12 @@ bool test_spatial(const SearchContext& c, int p, int q) {
   return decide(X, Y);
 }
 
-namespace {
-double limb_bend_of(const PreparedShape& s, int f) {
-  return f >= 0 && f < static_cast<int>(s.limb_bend.size()) ? s.limb_bend[f] : 0.0;
-}
-}  // namespace
-
 bool test_orientation(const SearchContext& c, int p, int q) {
-  // Two limb ends whose distal bends both say which side they are on (features/limb_bend.h) decide
-  // alone: that side holds across poses, where the canonical forms' handedness of the extremities
-  // follows the pose (FAUST 041).
-  const double bp = limb_bend_of(c.P, p), bq = limb_bend_of(c.Q, q);
-  if (std::abs(bp) >= kLimbBendMinChirality && std::abs(bq) >= kLimbBendMinChirality) return (bp > 0) == (bq > 0);
+  // The evidence that holds across poses first (search/side_consistency.h): the limbs' bends, and
+  // the pair's side relative to matched pairs whose bends decided theirs. The canonical forms'
+  // handedness of the extremities follows the pose (FAUST 041): asked only where that is silent.
+  const SideEvidence side = side_evidence(c.P, c.Q, p, q, c.matched, c.decided);
+  if (side.decided()) return side.consistent();
   if (!c.P.oriented || !c.Q.oriented || c.matched.size() < 2) return true;
   if (p >= static_cast<int>(c.P.orientation_node.size()) || q >= static_cast<int>(c.Q.orientation_node.size()))
     return true;  // a shape prepared without orientation frames

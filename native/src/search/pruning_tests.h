@@ -19,6 +19,7 @@ struct SearchContext {
   std::vector<int> match_of_p;   // #F_P target feature or -1 (unassigned / null)
   std::vector<int> match_of_q;   // #F_Q source feature or -1
   std::vector<std::pair<int, int>> matched;  // in assignment order
+  std::vector<char> decided;     // per entry of `matched`: its side is decided (search/side_consistency.h)
   RowMatrixX3d emb_p, emb_q;     // MDS positions scaled per part to unit RMS radius
   // Transposes of P/Q.path_length and path_radius: row p of each is then contiguous.
   Eigen::MatrixXd path_length_p_t, path_length_q_t, path_radius_p_t, path_radius_q_t;

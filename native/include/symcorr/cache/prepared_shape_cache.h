@@ -29,7 +29,7 @@
 namespace symcorr {
 
 /// Version of the entry format; entries of another version are ignored (and replaced).
-constexpr int kPreparedShapeFormatVersion = 2;
+constexpr int kPreparedShapeFormatVersion = 3;
 
 /// \brief Key of a prepared shape: "<mesh hash>-<preparation hash>", 16 hex digits each.
 /// `given_skeleton` is the skeleton used instead of an extracted one (null: extracted).

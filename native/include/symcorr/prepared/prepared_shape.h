@@ -62,6 +62,9 @@ struct PreparedShape {
   /// #F side of each paired end's limb from the bend of its far end (`limb_bend_chirality`,
   /// features/limb_bend.h); 0 for other features and straight limbs.
   std::vector<double> limb_bend;
+  /// #F×#F row-major: +1 when two features are on the same side of the body, −1 on opposite
+  /// sides, 0 unknown (`side_relations`, features/side_relation.h).
+  std::vector<signed char> side_relation;
   bool canonical_form_decided = false;       ///< every canonical form of the shape is decided
   bool oriented = true;                      ///< false when the surface orientation could not be made consistent
   bool orientation_flipped = false;          ///< the mesh was inward-facing; handedness was negated
@@ -69,6 +72,12 @@ struct PreparedShape {
   StageTimings timings;                      ///< per-stage times (ms)
 
   int n_features() const { return static_cast<int>(features.size()); }
+  /// `side_relation` of features a and b (0 when the table is missing or an index is out of range).
+  int side(int a, int b) const {
+    const int m = n_features();
+    if (a < 0 || b < 0 || a >= m || b >= m || side_relation.size() != static_cast<size_t>(m) * m) return 0;
+    return side_relation[static_cast<size_t>(a) * m + b];
+  }
   double hand(int a, int b, int c) const {
     const int m = n_features();
     return handedness[(static_cast<size_t>(a) * m + b) * m + c];

@@ -19,7 +19,12 @@
 /// divided by their maximum and ICD_ref the median ICD of the voters: more
 /// well-supported pairs raise it, geometric inconsistency lowers it.
 /// Electors mode skips the iteration: greedy 1-1 selection by votes.
+///
+/// An optional filter keeps the merging of paths from building a correspondence that no single
+/// path would have passed (the match stage passes `sides_consistent`, search/side_consistency.h):
+/// a path joins, and an attempt is kept, only when the correspondence it gives passes the filter.
 
+#include <functional>
 #include <utility>
 #include <vector>
 
@@ -62,10 +67,14 @@ struct SAResult {
   bool work_budget_hit = false;              ///< stopped by `SAOptions::max_work`
 };
 
-/// \brief SA iteration over the voted candidates (thesis mode).
+/// Accepts or refuses a whole correspondence (pairs sorted by source feature).
+using CorrespondenceFilter = std::function<bool(const std::vector<std::pair<int, int>>&)>;
+
+/// \brief SA iteration over the voted candidates (thesis mode). `admissible` (optional) is asked
+/// before a path joins the correspondence and before an attempt is kept.
 SAResult sa_iteration(const std::vector<Candidate>& candidates, const VotingResult& votes,
                       const IntersectionConfiguration& source_ic, const IntersectionConfiguration& target_ic,
-                      const SAOptions& options = {});
+                      const SAOptions& options = {}, const CorrespondenceFilter& admissible = {});
 
 /// \brief Greedy 1-1 selection of the highest votes (electors mode).
 SAResult greedy_selection(const VotingResult& votes, const IntersectionConfiguration& source_ic,
