@@ -23,39 +23,6 @@ signed char sign_if(double v, double at_least) {
   return v > 0 ? 1 : -1;
 }
 
-// Within each connected group of features (linked by known relations), give every feature a side
-// label ±1 by a breadth-first walk from the group's smallest feature, and fill the unknown
-// relations with the product of the labels. A group whose known relations contradict each other
-// (no labelling satisfies them all) keeps only its known relations.
-void close_side_relations(std::vector<signed char>& r, int F) {
-  std::vector<int> label(F, 0), group(F, -1);
-  for (int start = 0; start < F; ++start) {
-    if (group[start] >= 0) continue;
-    std::vector<int> members{start};
-    group[start] = start;
-    label[start] = 1;
-    bool balanced = true;
-    for (size_t k = 0; k < members.size(); ++k) {
-      const int a = members[k];
-      for (int b = 0; b < F; ++b) {
-        const int v = r[static_cast<size_t>(a) * F + b];
-        if (v == 0) continue;
-        if (group[b] < 0) {
-          group[b] = start;
-          label[b] = label[a] * v;
-          members.push_back(b);
-        } else if (label[b] != label[a] * v) {
-          balanced = false;
-        }
-      }
-    }
-    if (!balanced || members.size() < 3) continue;
-    for (int a : members)
-      for (int b : members)
-        if (a != b) r[static_cast<size_t>(a) * F + b] = static_cast<signed char>(label[a] * label[b]);
-  }
-}
-
 }  // namespace
 
 Eigen::MatrixX3d lateral_directions(const Skeleton& s, const std::vector<FeatureNode>& features,
@@ -104,6 +71,36 @@ std::vector<signed char> side_relations(const Skeleton& s, const std::vector<Fea
     }
   close_side_relations(r, F);
   return r;
+}
+
+void close_side_relations(std::vector<signed char>& r, int F) {
+  if (F <= 0 || r.size() != static_cast<size_t>(F) * F) return;
+  std::vector<int> label(F, 0), group(F, -1);
+  for (int start = 0; start < F; ++start) {
+    if (group[start] >= 0) continue;
+    std::vector<int> members{start};
+    group[start] = start;
+    label[start] = 1;
+    bool balanced = true;
+    for (size_t k = 0; k < members.size(); ++k) {
+      const int a = members[k];
+      for (int b = 0; b < F; ++b) {
+        const int v = r[static_cast<size_t>(a) * F + b];
+        if (v == 0) continue;
+        if (group[b] < 0) {
+          group[b] = start;
+          label[b] = label[a] * v;
+          members.push_back(b);
+        } else if (label[b] != label[a] * v) {
+          balanced = false;
+        }
+      }
+    }
+    if (!balanced || members.size() < 3) continue;
+    for (int a : members)
+      for (int b : members)
+        if (a != b) r[static_cast<size_t>(a) * F + b] = static_cast<signed char>(label[a] * label[b]);
+  }
 }
 
 }  // namespace symcorr

@@ -48,7 +48,16 @@ constexpr double kGeodesicSideMin = 0.5;
 Eigen::MatrixX3d lateral_directions(const Skeleton& skeleton, const std::vector<FeatureNode>& features,
                                     const std::vector<int>& partner);
 
-/// \brief The relation of every two features, row-major #F×#F (symmetric, 0 on the diagonal).
+/// \brief Fill unknown relations that follow from known ones, in place (`r` row-major #F×#F).
+/// Within each group of features linked by known relations, every feature gets a side label ±1
+/// by a breadth-first walk from the group's smallest feature, and each unknown relation becomes
+/// the product of the two labels. A group whose known relations contradict each other (no
+/// labelling satisfies them all) keeps only its known relations. A table of another size is left
+/// alone.
+void close_side_relations(std::vector<signed char>& r, int F);
+
+/// \brief The relation of every two features, row-major #F×#F (symmetric, 0 on the diagonal),
+/// closed by `close_side_relations`.
 /// `partner` holds the pairs of one reflection (the body's main symmetry axis), −1 elsewhere.
 std::vector<signed char> side_relations(const Skeleton& skeleton, const std::vector<FeatureNode>& features,
                                         const std::vector<int>& partner);
