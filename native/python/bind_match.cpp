@@ -87,7 +87,6 @@ void apply_prepare_options(PrepareOptions& o, const py::dict& options) {
     if (key == "canonical_samples") o.canonical_form.samples = as_int(key, x);
     else if (key == "canonical_min_volume_ratio") o.canonical_form.min_volume_ratio = x;
     else if (key == "canonical_candidate_axes") o.canonical_form.candidate_axes = as_int(key, x);
-    else if (key == "canonical_max_decided_axis") o.canonical_form.max_decided_axis = as_int(key, x);
     else if (key == "canonical_checks") {  // 0: no check forms; else keep the default sample counts
       if (x == 0) o.canonical_form.check_samples.clear();
     }

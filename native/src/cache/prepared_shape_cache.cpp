@@ -144,7 +144,6 @@ std::string prepare_options_fingerprint(const PrepareOptions& o) {
   i("canonical_form.samples", cf.samples);
   i("canonical_form.candidate_axes", cf.candidate_axes);
   d("canonical_form.min_volume_ratio", cf.min_volume_ratio);
-  i("canonical_form.max_decided_axis", cf.max_decided_axis);
   os << "canonical_form.check_samples=";
   for (int s : cf.check_samples) os << s << ',';
   os << '\n';

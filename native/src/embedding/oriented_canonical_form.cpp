@@ -96,7 +96,7 @@ OrientedCanonicalForm embed_samples(const TriangleMesh& mesh, const CanonicalFor
   out.third_axis = best_k;
   const double flip = best_signed < 0 ? -1.0 : 1.0;
   out.volume_ratio = std::abs(best_ratio);
-  out.decided = out.volume_ratio >= o.min_volume_ratio && best_k <= o.max_decided_axis;
+  out.decided = out.volume_ratio >= o.min_volume_ratio;
   // Positions and the area-weighted centroid.
   double wsum = 0.0;
   Eigen::RowVector3d acc = Eigen::RowVector3d::Zero();

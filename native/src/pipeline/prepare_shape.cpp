@@ -57,7 +57,6 @@ void validate_options(const PrepareOptions& o) {
   check_option("canonical_samples", o.canonical_form.samples, 4, 10000);
   check_option("canonical_candidate_axes", o.canonical_form.candidate_axes, 3, 100);
   check_option("canonical_min_volume_ratio", o.canonical_form.min_volume_ratio, 0, 1);
-  check_option("canonical_max_decided_axis", o.canonical_form.max_decided_axis, 2, 100);
   for (int k : o.canonical_form.check_samples) check_option("canonical check_samples", k, 4, 10000);
   check_option("orientation_min_chirality", o.orientation_min_chirality, 0, 1);
   check_option("orientation_component_share", o.orientation_component_share, 0, 1e6);

@@ -87,20 +87,6 @@ TEST(OrientedCanonicalFormTest, humanoid_frame_is_decided_by_a_later_axis_if_nee
   EXPECT_LE(c.same, c.decided / 50);
 }
 
-TEST(OrientedCanonicalFormTest, a_frame_from_a_late_axis_is_not_decided) {
-  const TriangleMesh m = make_humanoid();
-  const HeatMethodSolver heat(m);
-  const OrientedCanonicalForm P = oriented_canonical_form(m, heat);
-  ASSERT_TRUE(P.decided);
-  EXPECT_LE(P.third_axis, CanonicalFormOptions{}.max_decided_axis);
-  CanonicalFormOptions o;
-  o.max_decided_axis = P.third_axis - 1;  // the axis it chose is now too late
-  const OrientedCanonicalForm Q = oriented_canonical_form(m, heat, o);
-  EXPECT_EQ(Q.third_axis, P.third_axis);
-  EXPECT_DOUBLE_EQ(Q.volume_ratio, P.volume_ratio);
-  EXPECT_FALSE(Q.decided);
-}
-
 TEST(OrientedCanonicalFormTest, tiny_or_split_meshes_give_an_undecided_or_partial_form) {
   TriangleMesh tri;
   tri.V.resize(3, 3);

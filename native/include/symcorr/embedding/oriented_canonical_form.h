@@ -27,7 +27,7 @@
 ///    embedded body is flat (ratio 0.00–0.02); the torso's front/back thickness is the fifth
 ///    axis (ratio 0.90–0.95). Quadrupeds use the third (0.97–0.99).
 /// 5. The chosen axis is negated when V_signed < 0. The frame is *decided* when the ratio is at
-///    least `min_volume_ratio` and the axis is not later than `max_decided_axis`.
+///    least `min_volume_ratio`.
 /// 6. Check forms: steps 2–5 again from the first 24, 28, 36 and 40 samples of the same sequence
 ///    (`check_samples`). `stable_canonical_chirality` keeps a triple's sign only when they agree.
 ///
@@ -48,11 +48,6 @@ struct CanonicalFormOptions {
   int samples = 32;              ///< farthest-point samples (≥ 4); default 32
   int candidate_axes = 10;       ///< eigen-directions searched for the third axis (≥ 3); default 10
   double min_volume_ratio = 0.5; ///< |V_signed| / V_abs needed to decide the reflection; default 0.5
-  /// The frame is decided only when its third axis is at most this eigen-direction index (0-based).
-  /// Default 5. A body's thickness is a low-order direction (TOSCA quadrupeds: index 2, humans: 4);
-  /// a later axis (an ant, whose thin legs fold the embedding) gives coin-flip triples, and an
-  /// undecided shape's pairs use the limbs' roots (`SearchOptions::orientation_roots_when_undecided`).
-  int max_decided_axis = 5;
   /// Sample counts of the check forms built from the first samples of the same farthest-point
   /// sequence (`OrientedCanonicalForm::checks`, `stable_canonical_chirality`); empty = none.
   /// Default {24, 28, 36, 40}. A few samples more or less can move a form's third axis from the
