@@ -25,6 +25,20 @@ def test_prepare_once_match_many(symcorr, demo):
     assert np.all((r["match_scores"] > 0) & (r["match_scores"] <= 1))
 
 
+def test_side_relations_and_limb_bends_are_exposed(symcorr, demo):
+    A = symcorr.prepare(str(demo / "humanoid.obj"))
+    R = np.asarray(A.side_relation)
+    F = A.n_features
+    assert R.shape == (F, F)
+    assert (R == R.T).all() and (np.diag(R) == 0).all()
+    assert set(np.unique(R)) <= {-1, 0, 1}
+    for f, g in A.symmetry_pairs:  # partners are on opposite sides
+        assert R[f, g] == -1
+    assert len(A.limb_bend) == F
+    paired = {f for pair in A.symmetry_pairs for f in pair}
+    assert all(A.limb_bend[f] == 0 for f in range(F) if f not in paired)
+
+
 def test_modes_and_bad_options(symcorr, demo):
     V, F = symcorr.read_mesh(str(demo / "quadruped.obj"))
     E = symcorr.prepare((V, F), mode="electors")

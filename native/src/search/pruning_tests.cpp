@@ -250,8 +250,8 @@ bool test_spatial(const SearchContext& c, int p, int q) {
 
 bool test_orientation(const SearchContext& c, int p, int q) {
   // The evidence that holds across poses first (search/side_consistency.h): the limbs' bends, and
-  // the pair's side relative to matched pairs whose bends decided theirs. The canonical forms'
-  // handedness of the extremities follows the pose (FAUST 041): asked only where that is silent.
+  // the relations to matches whose sides are decided. The canonical forms' handedness of the
+  // extremities follows the pose (FAUST 041): asked only where that is silent.
   const SideEvidence side = side_evidence(c.P, c.Q, p, q, c.matched, c.decided);
   if (side.decided()) return side.consistent();
   if (!c.P.oriented || !c.Q.oriented || c.matched.size() < 2) return true;

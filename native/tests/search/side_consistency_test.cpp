@@ -54,9 +54,9 @@ TEST(SideConsistencyTest, decided_matches_spread_through_the_relations_and_rever
   const Pairs m = {{4, 4}, {2, 2}, {7, 7}, {0, 0}};
   EXPECT_EQ(decided_sides(P, Q, m), (std::vector<char>{1, 1, 0, 1}));
   EXPECT_EQ(decided_sides(P, Q, {{4, 4}, {2, 2}}), (std::vector<char>{0, 0}));
-  // The left hand on the right hand, with three left fingers on the target's left fingers... no:
-  // on fingers that follow the wrong hand (labels flipped in Q below). Three relations keep it,
-  // the two feet reverse it: still inconsistent.
+  // R: a target whose left fingers are on its right hand's side. The source's left hand goes to the
+  // target's right hand and its fingers to those fingers: three relations keep the hand's match,
+  // the two feet reverse it, and the match is inconsistent (no majority).
   PreparedShape R = figure();
   const int F = R.n_features();
   for (int f : {4, 5, 6})
