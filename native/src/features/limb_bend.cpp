@@ -1,5 +1,7 @@
 #include "symcorr/features/limb_bend.h"
 
+#include "symcorr/geodesics/skeleton_geodesics.h"
+
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -27,17 +29,6 @@ std::vector<int> limb_nodes(const std::vector<std::vector<int>>& adjacent, int e
   return path;
 }
 
-// The node at `fraction` of the path's arc length from its start (the first node at or beyond it).
-Eigen::Vector3d at_fraction(const Skeleton& s, const std::vector<int>& path, double fraction) {
-  std::vector<double> arc(path.size(), 0.0);
-  for (size_t i = 1; i < path.size(); ++i)
-    arc[i] = arc[i - 1] + (s.positions.row(path[i]) - s.positions.row(path[i - 1])).norm();
-  const double target = fraction * arc.back();
-  size_t i = 0;
-  while (i + 1 < path.size() && arc[i] < target) ++i;
-  return s.positions.row(path[i]).transpose();
-}
-
 }  // namespace
 
 std::vector<double> limb_bend_chirality(const Skeleton& s, const std::vector<FeatureNode>& features,
@@ -57,8 +48,8 @@ std::vector<double> limb_bend_chirality(const Skeleton& s, const std::vector<Fea
     const std::vector<int> other = limb_nodes(adjacent, features[g].node);
     if (limb.size() < 3 || other.size() < 3) continue;
     const Eigen::Vector3d end = s.positions.row(limb[0]).transpose();
-    const Eigen::Vector3d a = at_fraction(s, limb, 0.15), b = at_fraction(s, limb, 0.45);
-    const Eigen::Vector3d toward = at_fraction(s, other, 0.8) - at_fraction(s, limb, 0.8);
+    const Eigen::Vector3d a = point_along_path(s, limb, 0.15), b = point_along_path(s, limb, 0.45);
+    const Eigen::Vector3d toward = point_along_path(s, other, 0.8) - point_along_path(s, limb, 0.8);
     const Eigen::Vector3d distal = end - a, proximal = a - b;
     const double scale = distal.norm() * proximal.norm() * toward.norm();
     const double v = scale > 0 ? proximal.cross(distal).dot(toward) / scale : 0.0;

@@ -7,17 +7,6 @@
 namespace symcorr {
 namespace {
 
-// The node of `path` at `fraction` of its arc length from its start (the first at or beyond it).
-Eigen::RowVector3d at_fraction(const Skeleton& s, const std::vector<int>& path, double fraction) {
-  std::vector<double> arc(path.size(), 0.0);
-  for (size_t i = 1; i < path.size(); ++i)
-    arc[i] = arc[i - 1] + (s.positions.row(path[i]) - s.positions.row(path[i - 1])).norm();
-  const double target = fraction * arc.back();
-  size_t i = 0;
-  while (i + 1 < path.size() && arc[i] < target) ++i;
-  return s.positions.row(path[i]);
-}
-
 signed char sign_if(double v, double at_least) {
   if (!std::isfinite(v) || std::abs(v) < at_least) return 0;
   return v > 0 ? 1 : -1;
@@ -34,7 +23,7 @@ Eigen::MatrixX3d lateral_directions(const Skeleton& s, const std::vector<Feature
     if (g <= f || g >= F) continue;  // each pair once, from its smaller feature
     const std::vector<int> path = skeleton_shortest_path(s, features[f].node, features[g].node);
     if (path.size() < 2) continue;
-    const Eigen::RowVector3d d = at_fraction(s, path, 0.25) - at_fraction(s, path, 0.75);
+    const Eigen::RowVector3d d = (point_along_path(s, path, 0.25) - point_along_path(s, path, 0.75)).transpose();
     if (!d.allFinite()) continue;
     l.row(f) = d;
     l.row(g) = -d;

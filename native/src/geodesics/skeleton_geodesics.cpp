@@ -6,6 +6,7 @@
 #include <limits>
 #include <queue>
 #include <sstream>
+#include <string>
 #include <utility>
 
 #include "symcorr/core/exceptions.h"
@@ -139,6 +140,20 @@ std::vector<int> skeleton_shortest_path(const Skeleton& skel, int a, int b,
   for (int v = b; v >= 0; v = t.parent[v]) path.push_back(v);
   std::reverse(path.begin(), path.end());
   return path;
+}
+
+Eigen::Vector3d point_along_path(const Skeleton& skel, const std::vector<int>& path, double fraction) {
+  if (path.empty()) throw InvalidInputError("point_along_path: empty path");
+  for (int n : path)
+    if (n < 0 || n >= skel.n_nodes())
+      throw InvalidInputError("point_along_path: node " + std::to_string(n) + " is out of range");
+  std::vector<double> arc(path.size(), 0.0);
+  for (size_t i = 1; i < path.size(); ++i)
+    arc[i] = arc[i - 1] + (skel.positions.row(path[i]) - skel.positions.row(path[i - 1])).norm();
+  const double target = fraction * arc.back();
+  size_t i = 0;
+  while (i + 1 < path.size() && arc[i] < target) ++i;
+  return skel.positions.row(path[i]).transpose();
 }
 
 }  // namespace symcorr

@@ -1,4 +1,6 @@
 #include "symcorr/features/side_relation.h"
+#include "symcorr/geodesics/skeleton_geodesics.h"
+#include "symcorr/core/exceptions.h"
 
 #include <gtest/gtest.h>
 
@@ -124,4 +126,15 @@ TEST(SideRelationTest, disconnected_partners_give_no_direction) {
   const Eigen::MatrixX3d l = lateral_directions(f.skeleton, f.features, f.partner);
   EXPECT_EQ(l.row(Figure::LeftFoot).norm(), 0.0);
   EXPECT_GT(l.row(Figure::LeftHand).norm(), 0.0);
+}
+
+TEST(SideRelationTest, points_along_a_path_by_arc_length) {
+  const Figure f = figure();
+  const std::vector<int> leg = {0, 3, 4, 5};  // pelvis → left foot
+  EXPECT_TRUE(point_along_path(f.skeleton, leg, 0.0).isApprox(f.skeleton.positions.row(0).transpose()));
+  EXPECT_TRUE(point_along_path(f.skeleton, leg, 1.0).isApprox(f.skeleton.positions.row(5).transpose()));
+  // The knee (node 4) is the first node at or beyond half the arc length.
+  EXPECT_TRUE(point_along_path(f.skeleton, leg, 0.5).isApprox(f.skeleton.positions.row(4).transpose()));
+  EXPECT_THROW(point_along_path(f.skeleton, {}, 0.5), InvalidInputError);
+  EXPECT_THROW(point_along_path(f.skeleton, {0, 99}, 0.5), InvalidInputError);
 }

@@ -62,4 +62,9 @@ Eigen::MatrixXd skeleton_all_pairs_distances(const Skeleton& skel,
 std::vector<int> skeleton_shortest_path(const Skeleton& skel, int a, int b,
                                         const std::vector<bool>& edge_blocked = {});
 
+/// \brief Position of the node at `fraction` of the arc length of the node sequence `path`, from its
+/// start: the first node at or beyond that length (fraction 0: the first node, 1: the last).
+/// \throw InvalidInputError for an empty path or a node out of range.
+Eigen::Vector3d point_along_path(const Skeleton& skel, const std::vector<int>& path, double fraction);
+
 }  // namespace symcorr
