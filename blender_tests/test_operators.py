@@ -232,6 +232,14 @@ def test_links_have_one_edge_per_match_at_world_positions(addon):
     assert np.allclose(colours[0::2], colours[1::2])  # one hue per link, same at both ends
     assert len({tuple(np.round(c, 3)) for c in colours[0::2]}) == len(result["matches"])
     assert len(links.symcorr_links) == len(result["matches"])
+    # The tubes show the same colours in the default Solid shading (material colour): one material
+    # per link, whose viewport colour is the link's colour.
+    tubes = bpy.data.objects["A→B links.tubes"]
+    tube_colours = np.array([d.color[:] for d in tubes.data.color_attributes["symcorr_color"].data])
+    assert len(tubes.data.materials) == len(result["matches"])
+    for poly in list(tubes.data.polygons)[:: max(1, len(tubes.data.polygons) // 50)]:
+        mat = tubes.data.materials[poly.material_index]
+        assert np.allclose(mat.diffuse_color[:3], tube_colours[poly.vertices[0]][:3], atol=2e-3)
 
 
 def _evaluated_points(obj):

@@ -2,7 +2,9 @@
 
 Everything drawn is real mesh geometry with a per-vertex colour attribute
 ``symcorr_color`` (made active, so Workbench's *Attribute* colouring shows it)
-and a material reading the same attribute (Cycles / EEVEE). Objects carry a
+and materials reading the same attribute (Cycles / EEVEE). Faces of one colour
+share a material whose viewport colour is that colour, so the default Solid
+shading (*Material* colouring) shows the colours too. Objects carry a
 ``symcorr_role`` custom property so re-running an operator replaces exactly
 what it drew before.
 """
@@ -78,6 +80,37 @@ def colour_material():
     if bsdf is not None:
         mat.node_tree.links.new(attr.outputs["Color"], bsdf.inputs["Base Color"])
     return mat
+
+
+def solid_colour_material(rgba):
+    """Copy of ``colour_material()`` whose viewport (Solid) colour is ``rgba``; one per colour."""
+    import bpy
+
+    r, g, b = (round(float(x), 3) for x in rgba[:3])
+    name = f"{MATERIAL} {r:.3f} {g:.3f} {b:.3f}"
+    mat = bpy.data.materials.get(name)
+    if mat is None:
+        mat = colour_material().copy()
+        mat.name = name
+        mat.diffuse_color = (r, g, b, 1.0)
+    return mat
+
+
+def assign_solid_colours(mesh, F, C):
+    """Give each face the material of its first corner's colour (``solid_colour_material``)."""
+    F = np.asarray(F, dtype=np.int64).reshape(-1, 3)
+    C = np.asarray(C, dtype=float).reshape(-1, 4)
+    if not len(F) or len(C) < int(F.max()) + 1:
+        mesh.materials.append(colour_material())
+        return
+    keys = [tuple(np.round(C[f, :3], 3)) for f in F[:, 0]]
+    slot = {}
+    for k in keys:
+        if k not in slot:
+            slot[k] = len(slot)
+            mesh.materials.append(solid_colour_material(k))
+    mesh.polygons.foreach_set("material_index", np.array([slot[k] for k in keys], dtype=np.int32))
+    mesh.update()
 
 
 # --- geometry ---------------------------------------------------------------------------------------
@@ -178,7 +211,10 @@ def coloured_object(name, V, F, C, coll, role, parent=None, edges=None):
     obj = mesh_data.new_mesh_object(name, V, F if F is not None and len(F) else None, edges=edges, collection=coll)
     if len(V):
         mesh_data.set_point_colors(obj.data, COLOR_ATTRIBUTE, C)
-    obj.data.materials.append(colour_material())
+    if F is not None and len(F) and len(V):
+        assign_solid_colours(obj.data, F, C)
+    else:
+        obj.data.materials.append(colour_material())
     obj["symcorr_role"] = role
     if parent is not None:
         obj.parent = parent
