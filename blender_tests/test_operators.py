@@ -372,6 +372,25 @@ def test_inspect_link_highlights_its_nodes(addon):
     assert np.allclose(V[42:84].mean(axis=0), np.array(item.target_position) + [1.5, 0.0, 0.0], atol=1e-4)
 
 
+def test_custom_tolerances_start_at_the_engines_defaults(addon):
+    import bpy
+    from symcorr_blender import native
+
+    defaults = native.load().default_tolerances()
+    s = bpy.context.scene.symcorr
+    for prop, key in (("centricity_tolerance", "centricity"), ("trunk_tolerance", "trunk_distance"),
+                      ("path_length_tolerance", "path_length"), ("path_radius_tolerance", "path_radius"),
+                      ("rotation_distortion_tolerance", "rotation_distortion")):
+        assert getattr(s, prop) == pytest.approx(defaults[key], abs=1e-6), prop
+    # Ticking the box alone gives the same result as the defaults.
+    a, b = _match_pair(translate=False)
+    plain = [(m["source"], m["target"]) for m in json.loads(b["symcorr_match"])["matches"]]
+    s.custom_tolerances = True
+    a, b = _match_pair(translate=False)
+    custom = [(m["source"], m["target"]) for m in json.loads(b["symcorr_match"])["matches"]]
+    assert custom == plain
+
+
 def test_electors_mode_and_options(addon):
     import bpy
 

@@ -102,7 +102,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
         row.operator("symcorr.clear", text="Clear")
 
         box = layout.box()
-        box.label(text="Transfer (source → active)", icon='MOD_DATA_TRANSFER')
+        box.label(text="Transfer to active", icon='MOD_DATA_TRANSFER')
         col = box.column(align=True)
         col.operator("symcorr.transfer", text="Weights & Attributes")
         col.operator("symcorr.transfer_rig", text="Rig & Motion", icon='ARMATURE_DATA')

@@ -32,17 +32,19 @@ class SymCorrSettings(bpy.types.PropertyGroup):
         default="thesis")
     partial: BoolProperty(name="Partial", default=True,
                           description="Allow feature nodes to stay unmatched (match to nothing)")
-    orientation: BoolProperty(name="Orientation test", default=True,
-                              description="Reject mirrored (left/right swapped) configurations")
+    orientation: BoolProperty(name="Left/right", default=True,
+                              description="Orientation test: reject mirrored (left/right swapped) configurations")
     max_tree_nodes: IntProperty(name="Search budget", default=300000, min=1000, max=100000000,
                                 description="Maximum number of search-tree nodes visited")
     custom_tolerances: BoolProperty(name="Custom tolerances", default=False,
                                     description="Use the tolerances below instead of the engine defaults")
-    centricity_tolerance: FloatProperty(name="Centricity", default=0.25, min=0.0, max=10.0)
+    # The engine's defaults (symcorr.default_tolerances(); a Blender test keeps them equal), so that
+    # ticking "Custom tolerances" changes nothing until a value is edited.
+    centricity_tolerance: FloatProperty(name="Centricity", default=0.35, min=0.0, max=10.0)
     trunk_tolerance: FloatProperty(name="Trunk distance", default=0.5, min=0.0, max=10.0)
     path_length_tolerance: FloatProperty(name="Path length", default=0.5, min=0.0, max=10.0)
     path_radius_tolerance: FloatProperty(name="Path radius", default=0.6, min=0.0, max=10.0)
-    rotation_distortion_tolerance: FloatProperty(name="Rotation distortion", default=1.5, min=0.0, max=10.0)
+    rotation_distortion_tolerance: FloatProperty(name="Rotation distortion", default=2.5, min=0.0, max=10.0)
     cache_dir: StringProperty(name="Cache folder", subtype='DIR_PATH', default="",
                               description="Prepared-shape cache shared with 'symcorr prepare' and 'symcorr batch': a "
                                           "shape found there is neither extracted nor prepared again (empty: none)")

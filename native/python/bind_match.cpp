@@ -354,6 +354,28 @@ void bind_match(py::module_& m) {
       "Walk the search along a given correspondence: (source, target, level, first failing test or '') per pair, "
       "in search order (see explain_correspondence in correspondence_search.h).");
   m.def(
+      "default_tolerances",
+      []() {
+        const MatchOptions o;
+        py::dict d;
+        d["centricity"] = o.search.centricity_tolerance;
+        d["trunk_distance"] = o.search.trunk_tolerance;
+        d["trunk_core_share"] = o.search.trunk_core_share_tolerance;
+        d["path_length"] = o.search.path_length_tolerance;
+        d["path_radius"] = o.search.path_radius_tolerance;
+        d["rotation_distortion"] = o.search.rotation_distortion_tolerance;
+        d["orientation_confidence"] = o.search.orientation_confidence;
+        d["part_share"] = o.search.part_share_tolerance;
+        d["spatial_flat_volume"] = o.search.spatial_flat_volume;
+        d["spatial_max_stress"] = o.search.spatial_max_stress;
+        d["min_length_ratio"] = o.voting.min_length_ratio;
+        d["profile_scale"] = o.voting.profile_scale;
+        d["icd_power"] = o.voting.icd_power;
+        d["min_vote_share"] = o.sa.min_vote_share;
+        return d;
+      },
+      "The engine's default value of the numeric tolerances that `match(tolerances=...)` accepts.");
+  m.def(
       "_candidates",
       [](const PreparedShape& P, const PreparedShape& Q, const std::string& mode, bool orientation,
          const std::vector<std::string>& disable, const py::dict& tolerances) {

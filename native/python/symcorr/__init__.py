@@ -21,6 +21,7 @@ from ._native import (  # noqa: F401
     SolverError,
     TopologyError,
     extract_skeleton,
+    default_tolerances,
     icd,
     landmark_map,
     landmark_maps,

@@ -39,6 +39,19 @@ def test_side_relations_and_limb_bends_are_exposed(symcorr, demo):
     assert all(A.limb_bend[f] == 0 for f in range(F) if f not in paired)
 
 
+def test_default_tolerances_are_the_defaults(symcorr, demo):
+    A = symcorr.prepare(str(demo / "humanoid.obj"))
+    B = symcorr.prepare(str(demo / "quadruped.obj"))
+    d = symcorr.default_tolerances()
+    assert {"centricity", "trunk_distance", "path_length", "path_radius", "rotation_distortion"} <= set(d)
+    plain, explicit = symcorr.match(A, B), symcorr.match(A, B, tolerances=d)
+    assert plain["matches"] == explicit["matches"]
+    # ... and each of them is an option match() accepts and uses.
+    assert plain["matches"]
+    moved = symcorr.match(A, B, tolerances={"centricity": 0.0})
+    assert moved["matches"] != plain["matches"]
+
+
 def test_modes_and_bad_options(symcorr, demo):
     V, F = symcorr.read_mesh(str(demo / "quadruped.obj"))
     E = symcorr.prepare((V, F), mode="electors")
