@@ -372,6 +372,33 @@ def test_inspect_link_highlights_its_nodes(addon):
     assert np.allclose(V[42:84].mean(axis=0), np.array(item.target_position) + [1.5, 0.0, 0.0], atol=1e-4)
 
 
+def test_source_and_target_fields_replace_the_selection(addon):
+    import bpy
+
+    a = add_shape("quadruped", "A")
+    b = add_shape("humanoid", "B")
+    s = bpy.context.scene.symcorr
+    # Nothing selected: the fields alone say what to match, in their order.
+    for o in bpy.context.view_layer.objects:
+        o.select_set(False)
+    s.source_object, s.target_object = b, a
+    assert op("match_selected")() == {"FINISHED"}
+    result = json.loads(a["symcorr_match"])
+    assert result["source"]["feature_nodes"] and "B→A links" in bpy.data.objects
+    assert op("draw_links")() == {"FINISHED"}
+    # The fields win over a selection that says the opposite.
+    select([a, b], b)
+    assert op("draw_links")() == {"FINISHED"}
+    assert "A→B links" not in bpy.data.objects
+    # One field alone is an error that says what to do; cleared fields give back the selection.
+    s.target_object = None
+    with pytest.raises(RuntimeError, match="set both Source and Target"):
+        op("match_selected")()
+    s.source_object = None
+    assert op("match_selected")() == {"FINISHED"}
+    assert "A→B links" in bpy.data.objects
+
+
 def test_custom_tolerances_start_at_the_engines_defaults(addon):
     import bpy
     from symcorr_blender import native

@@ -38,8 +38,19 @@ def selection(context):
 
 
 def has_selection(context):
+    """Something to work on: selected objects, or the panel's Source and Target fields."""
     layer = context.view_layer
+    if _explicit_pair_fields(context) != (None, None):
+        return True
     return layer is not None and any(o.select_get(view_layer=layer) for o in layer.objects)
+
+
+def _explicit_pair_fields(context):
+    """The panel's (Source, Target) objects, each None when empty."""
+    settings = getattr(context.scene, "symcorr", None) if context.scene is not None else None
+    if settings is None:
+        return None, None
+    return getattr(settings, "source_object", None), getattr(settings, "target_object", None)
 
 
 def _mesh_of(obj):
@@ -321,7 +332,21 @@ class SYMCORR_OT_match_selected(NeedsSelection, GuardedOperator, bpy.types.Opera
 
 
 def selected_pair(context):
-    """(source, target) from the selection: exactly two meshes, the active one is the target."""
+    """(source, target): the panel's Source and Target fields when both are set, else the
+    selection (exactly two meshes, the active one is the target)."""
+    source, target = _explicit_pair_fields(context)
+    if source is not None or target is not None:
+        if source is None or target is None:
+            raise mesh_data.InputError("set both Source and Target (or clear both to use the selection: "
+                                       "the active mesh is the target)")
+        if source == target:
+            raise mesh_data.InputError(f"Source and Target are the same object '{source.name}'")
+        for o in (source, target):
+            if o.type != 'MESH':
+                raise mesh_data.InputError(f"'{o.name}' is a {o.type.lower()} object, not a mesh")
+            if o.name not in context.scene.objects:
+                raise mesh_data.InputError(f"'{o.name}' is not in this scene")
+        return source, target
     objs = []
     for o in selection(context):  # a selected skeleton object stands for its mesh
         o = _mesh_of(o)

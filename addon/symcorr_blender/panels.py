@@ -80,7 +80,12 @@ class SYMCORR_PT_main(bpy.types.Panel):
         row.prop(settings, "show_structure", text="", icon='HIDE_OFF' if settings.show_structure else 'HIDE_ON')
 
         box = layout.box()
-        box.label(text="Match (active = target)", icon='ARROW_LEFTRIGHT')
+        box.label(text="Match", icon='ARROW_LEFTRIGHT')
+        col = box.column(align=True)
+        col.prop(settings, "source_object")
+        col.prop(settings, "target_object")
+        if settings.source_object is None and settings.target_object is None:
+            col.label(text="Empty: selection (active = target)")
         box.prop(settings, "mode", expand=True)
         row = box.row()
         row.prop(settings, "partial")

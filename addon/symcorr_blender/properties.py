@@ -1,6 +1,6 @@
 """Settings and stored results (saved with the .blend).
 
-``Scene.symcorr``: the panel's matching options and the last message.
+``Scene.symcorr``: the panel's Source / Target fields, matching options and the last message.
 ``Object.symcorr_links``: on a links object, one record per drawn link (feature
 ids, kinds, score, world endpoints); ``Object.symcorr_active_link`` selects one
 for inspection. The full result JSON lives in the custom property
@@ -24,7 +24,19 @@ def _inspect_active(self, context):
     inspection.highlight(context, self, self.symcorr_active_link)
 
 
+def _is_user_mesh(self, obj):
+    return obj.type == 'MESH' and obj.get("symcorr_role") is None
+
+
 class SymCorrSettings(bpy.types.PropertyGroup):
+    source_object: PointerProperty(
+        name="Source", type=bpy.types.Object, poll=_is_user_mesh,
+        description="Mesh matched and transferred from. Set with Target to work without selecting; "
+                    "empty: the selected mesh that is not active")
+    target_object: PointerProperty(
+        name="Target", type=bpy.types.Object, poll=_is_user_mesh,
+        description="Mesh matched and transferred to. Set with Source to work without selecting; "
+                    "empty: the active mesh")
     mode: EnumProperty(
         name="Mode",
         items=[("thesis", "Thesis", "Symmetry-aware partial correspondence (all stages of the thesis)"),
