@@ -9,7 +9,7 @@ import pytest
 from conftest import add_shape, select, shape_arrays
 
 OPERATORS = ["extract_skeleton", "update_skeleton", "import_skeleton", "export_skeleton", "show_structure",
-             "match_selected", "draw_links", "inspect_link", "transfer", "transfer_rig", "clear"]
+             "match_selected", "draw_links", "inspect_link", "remove_link", "transfer", "transfer_rig", "clear"]
 
 
 def op(name):
@@ -397,6 +397,32 @@ def test_source_and_target_fields_replace_the_selection(addon):
     s.source_object = None
     assert op("match_selected")() == {"FINISHED"}
     assert "A→B links" in bpy.data.objects
+
+
+def test_remove_link_edits_the_stored_match_and_the_drawing(addon):
+    import bpy
+
+    a, b = _match_pair(translate=True)
+    before = json.loads(b["symcorr_match"])["matches"]
+    links_obj = bpy.data.objects["A→B links"]
+    bpy.context.view_layer.objects.active = links_obj
+    links_obj.symcorr_active_link = 1
+    assert op("remove_link")() == {"FINISHED"}
+    after = json.loads(b["symcorr_match"])
+    assert after["matches"] == before[:1] + before[2:]
+    assert json.loads(a["symcorr_match"])["matches"] == after["matches"]  # both meshes keep it
+    assert any("removed in Blender" in m for m in after["messages"])
+    drawn = bpy.data.objects["A→B links"]
+    assert len(drawn.data.edges) == len(before) - 1 == len(drawn.symcorr_links)
+    # From the target mesh, by index; an index past the end is an error.
+    bpy.context.view_layer.objects.active = b
+    assert op("remove_link")(index=0) == {"FINISHED"}
+    assert json.loads(b["symcorr_match"])["matches"] == before[2:]
+    with pytest.raises(RuntimeError, match="does not exist"):
+        op("remove_link")(index=99)
+    # The transfer goes through the edited match.
+    select([a, b], b)
+    assert op("transfer")() == {"FINISHED"}
 
 
 def test_custom_tolerances_start_at_the_engines_defaults(addon):

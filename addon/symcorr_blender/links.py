@@ -129,6 +129,49 @@ def follow_objects(obj, source, target, on_source):
         hook.matrix_inverse = holder.matrix_world.inverted()
 
 
+def links_object_for(context):
+    """The links object the panel shows: the active links object (or its tubes), or the one drawn
+    for a pair of the active mesh; None."""
+    import bpy
+
+    obj = context.active_object
+    if obj is None:
+        return None
+    if obj.get("symcorr_role") in ("links_display",) and obj.parent is not None:
+        obj = obj.parent
+    if obj.get("symcorr_role") == "links":
+        return obj
+    if obj.type == 'MESH' and obj.get("symcorr_role") is None:
+        oid = obj.get("symcorr_id")
+
+        def of_obj(o):  # drawn for one of this object's pairs (by identity: renaming keeps it)
+            return not oid or oid in o.get("symcorr_pair", "").split(">")
+
+        # By name first (a dictionary look-up on every redraw); the scan only after a rename.
+        partner = obj.get("symcorr_partner")
+        for name in (f"{partner}→{obj.name} links", f"{obj.name}→{partner} links"):
+            if partner and name in bpy.data.objects and of_obj(bpy.data.objects[name]):
+                return bpy.data.objects[name]
+        if oid:
+            for o in bpy.data.objects:
+                if o.get("symcorr_role") == "links" and of_obj(o):
+                    return o
+    return None
+
+
+def objects_of(links_obj):
+    """(source, target) objects a links object was drawn for, found by identity; None when gone."""
+    import bpy
+
+    ids = links_obj.get("symcorr_pair", "").split(">")
+    if len(ids) != 2:
+        return None
+    by_id = {o.get("symcorr_id"): o for o in bpy.data.objects if o.get("symcorr_id") in ids}
+    if ids[0] not in by_id or ids[1] not in by_id:
+        return None
+    return by_id[ids[0]], by_id[ids[1]]
+
+
 def draw_links(context, source, target, result, labels=False):
     """Create (or replace) the links object of ``result``; returns it."""
     import bpy

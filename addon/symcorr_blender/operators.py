@@ -402,6 +402,44 @@ class SYMCORR_OT_inspect_link(NeedsActive, GuardedOperator, bpy.types.Operator):
         return inspection.describe(obj, index)
 
 
+class SYMCORR_OT_remove_link(GuardedOperator, bpy.types.Operator):
+    """Remove one link from the stored match (and redraw): transfers then ignore that pair"""
+
+    bl_idname = "symcorr.remove_link"
+    bl_label = "Remove Link"
+
+    index: IntProperty(name="Link", default=-1, min=-1,
+                       description="Link to remove (-1: the one selected in the list)")
+
+    @classmethod
+    def poll(cls, context):
+        return links.links_object_for(context) is not None
+
+    def run(self, context):
+        obj = links.links_object_for(context)
+        if obj is None:
+            raise mesh_data.InputError("make a links object, or a matched mesh, active")
+        pair = links.objects_of(obj)
+        if pair is None:
+            raise mesh_data.InputError(f"the meshes '{obj.name}' was drawn for no longer exist")
+        source, target = pair
+        result = links.stored_result(source, target)
+        if result is None:
+            raise mesh_data.InputError(f"no stored match of '{source.name}' → '{target.name}'")
+        matches = result.get("matches", [])
+        index = self.index if self.index >= 0 else obj.symcorr_active_link
+        if not 0 <= index < len(matches):
+            raise mesh_data.InputError(f"link {index} does not exist ({len(matches)} links)")
+        gone = matches.pop(index)
+        result.setdefault("messages", []).append(
+            f"link {gone['source']}:{gone['target']} removed in Blender")
+        links.store_result(source, target, json.dumps(result))
+        drawn = links.draw_links(context, source, target, result, context.scene.symcorr.show_labels)
+        if len(drawn.symcorr_links):
+            drawn.symcorr_active_link = min(index, len(drawn.symcorr_links) - 1)
+        return f"{drawn.name}: link {index} removed ({gone['source']} → {gone['target']}), {len(matches)} left"
+
+
 class SYMCORR_OT_transfer(NeedsSelection, GuardedOperator, bpy.types.Operator):
     """Copy vertex groups (skin weights) and point attributes from the source to the target (active)
     through the stored match"""
@@ -456,7 +494,7 @@ class SYMCORR_OT_clear(GuardedOperator, bpy.types.Operator):
 
 classes = (SYMCORR_OT_extract_skeleton, SYMCORR_OT_update_skeleton, SYMCORR_OT_import_skeleton,
            SYMCORR_OT_export_skeleton, SYMCORR_OT_show_structure, SYMCORR_OT_match_selected,
-           SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_transfer,
+           SYMCORR_OT_draw_links, SYMCORR_OT_inspect_link, SYMCORR_OT_remove_link, SYMCORR_OT_transfer,
            SYMCORR_OT_transfer_rig, SYMCORR_OT_clear)
 
 

@@ -1,7 +1,7 @@
 """The SymCorr tab of the 3D View sidebar."""
 import bpy
 
-from . import inspection, native, skeleton_object
+from . import inspection, links, native, skeleton_object
 
 
 class SYMCORR_UL_links(bpy.types.UIList):
@@ -9,32 +9,6 @@ class SYMCORR_UL_links(bpy.types.UIList):
         row = layout.row(align=True)
         row.label(text=f"{index}: {item.source} {item.source_kind[:1]} → {item.target} {item.target_kind[:1]}")
         row.label(text=f"{item.score:.2f}")
-
-
-def _links_object(context):
-    obj = context.active_object
-    if obj is None:
-        return None
-    if obj.get("symcorr_role") in ("links_display",) and obj.parent is not None:
-        obj = obj.parent
-    if obj.get("symcorr_role") == "links":
-        return obj
-    if obj.type == 'MESH' and obj.get("symcorr_role") is None:
-        oid = obj.get("symcorr_id")
-
-        def of_obj(o):  # drawn for one of this object's pairs (by identity: renaming keeps it)
-            return not oid or oid in o.get("symcorr_pair", "").split(">")
-
-        # By name first (a dictionary look-up on every redraw); the scan only after a rename.
-        partner = obj.get("symcorr_partner")
-        for name in (f"{partner}→{obj.name} links", f"{obj.name}→{partner} links"):
-            if partner and name in bpy.data.objects and of_obj(bpy.data.objects[name]):
-                return bpy.data.objects[name]
-        if oid:
-            for o in bpy.data.objects:
-                if o.get("symcorr_role") == "links" and of_obj(o):
-                    return o
-    return None
 
 
 class SYMCORR_PT_main(bpy.types.Panel):
@@ -112,7 +86,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
         col.operator("symcorr.transfer", text="Weights & Attributes")
         col.operator("symcorr.transfer_rig", text="Rig & Motion", icon='ARMATURE_DATA')
 
-        links_obj = _links_object(context)
+        links_obj = links.links_object_for(context)
         if links_obj is not None and len(links_obj.symcorr_links):
             box = layout.box()
             box.label(text=links_obj.name, icon='LINKED')
@@ -122,6 +96,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
             if 0 <= i < len(links_obj.symcorr_links):
                 for line in _wrap(inspection.describe(links_obj, i), 34):
                     box.label(text=line)
+                box.operator("symcorr.remove_link", text="Remove Link", icon='X').index = i
             if context.active_object is links_obj and links_obj.mode == 'EDIT':
                 box.operator("symcorr.inspect_link", text="Inspect selected edge").index = -1
 
