@@ -110,6 +110,33 @@ def test_transfer_rig_places_bones_and_binds_the_target(addon):
     assert np.linalg.norm(E[right_hand] - W[right_hand], axis=1).max() < 1e-4
 
 
+def test_bones_follow_the_branches_to_the_ends_of_longer_legs(addon):
+    # The target's legs are 1.4 times as long (everything below the hips stretched downwards):
+    # the leg bones must end at its feet, not where the source's feet were.
+    src = add_shape("humanoid_feet", "Src", voxel=0.03)
+    tgt = add_shape("humanoid_feet", "Tgt", voxel=0.03)
+    co = np.array([v.co[:] for v in tgt.data.vertices])
+    low = co[:, 2] < 0.92
+    co[low, 2] = 0.92 - (0.92 - co[low, 2]) * 1.4
+    tgt.data.vertices.foreach_set("co", co.ravel())
+    tgt.data.update()
+    arm = rig_humanoid(src)
+    select([src, tgt], tgt)
+    assert bpy.ops.symcorr.match_selected() == {"FINISHED"}
+    assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
+    rig = bpy.data.objects["Tgt.rig"]
+    height = co[:, 2].max() - co[:, 2].min()
+    for name in ("leg.L", "leg.R"):
+        h, t, _ = BONES[name]
+        want_tail = np.array([t[0], t[1], 0.92 - (0.92 - t[2]) * 1.4])
+        got = np.array(rig.data.bones[name].tail_local)
+        assert np.linalg.norm(got - want_tail) < 0.05 * height, (name, got, want_tail)
+        assert np.linalg.norm(np.array(rig.data.bones[name].head_local) - h) < 0.05 * height, name
+    for name in ("arm.L", "arm.R", "head"):  # above the hips nothing moved
+        h, t, _ = BONES[name]
+        assert np.linalg.norm(np.array(rig.data.bones[name].tail_local) - t) < 0.05 * height, name
+
+
 def test_transfer_rig_replaces_its_previous_result(addon):
     src, tgt, arm = _matched_pair()
     select([src, tgt], tgt)

@@ -1,19 +1,27 @@
 """Transfer a rig (armature, skin weights, action) from the source mesh to the target through the match.
 
-Bone joints lie inside the mesh, so they are carried by the surface around them: for each
-joint, its ``ring`` (the k nearest source vertices) is mapped to the target by the dense
-landmark map (``symcorr.landmark_maps``, source → target); the target joint is the mapped
-ring's centroid plus the joint's offset from its own ring centroid, scaled by the ratio of
-the two rings' spreads. The new armature ``<target>.rig`` is a copy of the source armature
+Bone joints lie inside the limbs, along the curve skeleton, so they are carried along it: a
+joint whose nearest source skeleton node n lies on the skeleton path between two matched
+feature nodes a and b (the shortest such path: the branch it is on) goes to the same relative
+arc position t = d(a, n) / d(a, b) on the target's path between the matches of a and b, plus its
+offset from n scaled by the ratio of the two skeletons' radii there (``branch_points``). A shin
+that ends at the source's paw therefore ends at the target's hoof, however differently long the
+two legs are. A joint on no matched branch (beyond the last matched feature) is carried by the
+surface around it instead: its ``ring`` (the k nearest source vertices) is mapped to the target by
+the dense landmark map (``symcorr.landmark_maps``, source → target); the target joint is the
+mapped ring's centroid plus the joint's offset from its own ring centroid, scaled by the ratio of
+the two rings' spreads (``map_points``). The new armature ``<target>.rig`` is a copy of the source armature
 (bone names, hierarchy, rolls, constraints) with moved joints, placed at the target's
 transform; the target gets the source's vertex groups and an Armature modifier; the source
 rig's action, if any, goes to the new rig: bone-local rotations carry over as they are, and
 bone translations (root motion) are scaled by the size ratio of the two rigs (``rig_scale``), in
 a copy ``<action>.<target>`` when that ratio is not 1, so the source keeps its own action.
 """
+import heapq
+
 import numpy as np
 
-from . import mesh_data, transfer
+from . import mesh_data, skeleton_object, transfer
 
 RING = 24
 
@@ -41,6 +49,113 @@ def map_points(points, VS, VT, forward):
         scale = rt / rs if rs > 1e-12 else 1.0
         out.append(ct + (p - cs) * scale)
     return np.array(out).reshape(-1, 3)
+
+
+def _graph(positions, edges):
+    adj = [[] for _ in range(len(positions))]
+    for a, b in edges:
+        w = float(np.linalg.norm(positions[a] - positions[b]))
+        adj[a].append((b, w))
+        adj[b].append((a, w))
+    return adj
+
+
+def _dijkstra(adj, source):
+    """Distances and predecessors from ``source`` (ties by node id: deterministic)."""
+    dist = np.full(len(adj), np.inf)
+    pred = np.full(len(adj), -1, dtype=np.int64)
+    dist[source] = 0.0
+    heap = [(0.0, source)]
+    while heap:
+        d, u = heapq.heappop(heap)
+        if d > dist[u]:
+            continue
+        for v, w in adj[u]:
+            if d + w < dist[v]:
+                dist[v], pred[v] = d + w, u
+                heapq.heappush(heap, (d + w, v))
+    return dist, pred
+
+
+def branch_points(points, source_skeleton, target_skeleton, node_pairs):
+    """Carry points along matched skeleton branches (see the module comment).
+
+    ``source_skeleton`` / ``target_skeleton``: (positions #N×3, edges, radius #N) in the meshes'
+    local coordinates; ``node_pairs``: matched (source node, target node). Returns (#P×3 points,
+    #P bool: carried along a branch); points that are not get NaN rows.
+    """
+    PS, ES, RS = (np.asarray(a, dtype=float) if i != 1 else a for i, a in enumerate(source_skeleton))
+    PT, ET, RT = (np.asarray(a, dtype=float) if i != 1 else a for i, a in enumerate(target_skeleton))
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    out = np.full((len(points), 3), np.nan)
+    ok = np.zeros(len(points), dtype=bool)
+    pairs = sorted({(int(a), int(b)) for a, b in node_pairs})
+    if len(pairs) < 2 or not len(PS) or not len(PT):
+        return out, ok
+    adj_s, adj_t = _graph(PS, ES), _graph(PT, ET)
+    from_s = [_dijkstra(adj_s, a)[0] for a, _ in pairs]
+    from_t = {}
+    total = float(sum(w for row in adj_s for _, w in row)) / 2 or 1.0
+    for k, p in enumerate(points):
+        n = int(np.argmin(((PS - p) ** 2).sum(axis=1)))
+        best = None
+        for i in range(len(pairs)):
+            for j in range(i + 1, len(pairs)):
+                length = from_s[i][pairs[j][0]]
+                if not np.isfinite(length) or length <= 0:
+                    continue
+                if from_s[i][n] + from_s[j][n] - length > 1e-9 * total:
+                    continue  # n is not on the path between the two matched nodes
+                if best is None or length < best[0]:
+                    best = (length, i, j)
+        if best is None:
+            continue
+        length, i, j = best
+        t = from_s[i][n] / length
+        bi, bj = pairs[i][1], pairs[j][1]
+        if bi not in from_t:
+            from_t[bi] = _dijkstra(adj_t, bi)
+        dist, pred = from_t[bi]
+        if not np.isfinite(dist[bj]):
+            continue
+        path = [bj]
+        while path[-1] != bi:
+            path.append(int(pred[path[-1]]))
+        path.reverse()
+        arc = dist[path]
+        m = int(np.searchsorted(arc, t * arc[-1]))
+        m = min(m, len(path) - 1)
+        q = path[m]
+        if m > 0 and arc[m] > arc[m - 1]:  # interpolate between the two nodes around t
+            s = (t * arc[-1] - arc[m - 1]) / (arc[m] - arc[m - 1])
+            base = (1 - s) * PT[path[m - 1]] + s * PT[q]
+            radius = (1 - s) * RT[path[m - 1]] + s * RT[q]
+        else:
+            base, radius = PT[q], RT[q]
+        scale = radius / RS[n] if RS[n] > 1e-12 else 1.0
+        out[k] = base + (p - PS[n]) * scale
+        ok[k] = True
+    return out, ok
+
+
+def _skeleton_arrays(sc, mesh_obj, V, F):
+    s, _ = skeleton_object.read_skeleton_object(mesh_obj, sc, V, F)
+    return np.asarray(s.positions), [tuple(e) for e in np.asarray(s.edges)], np.asarray(s.radius)
+
+
+def _matched_nodes(result, PS, PT):
+    """Matched (source node, target node) of ``result``; empty when a skeleton was edited since the
+    match (a feature's node is then not where the result says it is)."""
+    pairs = []
+    for m in result.get("matches", []):
+        fs, ft = result["source"]["feature_nodes"][m["source"]], result["target"]["feature_nodes"][m["target"]]
+        a, b = fs.get("skeleton_node", -1), ft.get("skeleton_node", -1)
+        if not (0 <= a < len(PS) and 0 <= b < len(PT)):
+            return []
+        if not (np.allclose(PS[a], fs["position"], atol=1e-5) and np.allclose(PT[b], ft["position"], atol=1e-5)):
+            return []
+        pairs.append((a, b))
+    return pairs
 
 
 def rig_scale(source_bones, target_bones):
@@ -95,7 +210,16 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     bones = list(arm.data.bones)
     heads = [to_source @ b.head_local for b in bones]
     tails = [to_source @ b.tail_local for b in bones]
-    mapped = map_points([tuple(v) for v in heads + tails], VS, VT, forward)
+    joints = [tuple(v) for v in heads + tails]
+    mapped = map_points(joints, VS, VT, forward)
+    if skeleton_object.skeleton_object_of(source) is not None and skeleton_object.skeleton_object_of(target):
+        FS = mesh_data.mesh_arrays(source)[1]
+        FT = mesh_data.mesh_arrays(target)[1]
+        skel_s, skel_t = _skeleton_arrays(sc, source, VS, FS), _skeleton_arrays(sc, target, VT, FT)
+        node_pairs = _matched_nodes(result, skel_s[0], skel_t[0])
+        if node_pairs:
+            along, on_branch = branch_points(joints, skel_s, skel_t, node_pairs)
+            mapped[on_branch] = along[on_branch]
 
     name = f"{target.name}.rig"
     old = bpy.data.objects.get(name)
