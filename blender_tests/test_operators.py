@@ -583,3 +583,61 @@ def test_the_cache_folder_of_the_panel_prepares_each_shape_once(addon, tmp_path)
         assert json.loads(b["symcorr_match"])["matches"] == first
     finally:
         bpy.context.scene.symcorr.cache_dir = ""
+
+
+def test_match_work_runs_off_the_main_thread_and_esc_cancels_it(addon):
+    # What the interactive Match does: the job is made from the objects, computed on a worker
+    # thread (no Blender data touched there) while the progress advances, and applied afterwards;
+    # a cancel request stops the native work through the progress callback.
+    import threading
+
+    import bpy
+    from symcorr_blender import engine
+
+    a = add_shape("quadruped", "A")
+    b = add_shape("quadruped", "B")
+    settings = bpy.context.scene.symcorr
+    job = engine.MatchJob(a, b, settings)
+    progress = engine.SharedProgress(engine.MatchJob.STEPS)
+    seen, errors = [], []
+
+    def work():
+        try:
+            job.compute(progress)
+        except BaseException as exc:
+            errors.append(exc)
+
+    thread = threading.Thread(target=work)
+    thread.start()
+    while thread.is_alive():
+        seen.append(progress.value)
+        thread.join(0.01)
+    assert not errors and progress.value == pytest.approx(100.0)
+    assert seen == sorted(seen) and len(set(seen)) > 2  # it advanced while the thread ran
+    assert "A.skeleton" not in bpy.data.objects  # nothing written before apply
+    result, text, notes = job.apply()
+    assert "A.skeleton" in bpy.data.objects and len(result["matches"]) >= 6
+    select([a, b], b)
+    assert op("match_selected")() == {"FINISHED"}
+    assert json.loads(b["symcorr_match"])["matches"] == result["matches"]  # same as the synchronous match
+    # Without a window (background, scripts) invoking runs the match in place.
+    assert op("match_selected")('INVOKE_DEFAULT') == {"FINISHED"}
+
+    # Cancelled on the way, inside the native skeleton extraction: the worker ends with Cancelled
+    # soon after and nothing was written.
+    import time
+
+    c = add_shape("humanoid", "C")
+    job = engine.MatchJob(c, b, settings)
+    progress = engine.SharedProgress(engine.MatchJob.STEPS)
+    errors.clear()
+    thread = threading.Thread(target=work)
+    thread.start()
+    while thread.is_alive() and progress.value <= 0.0:
+        time.sleep(0.001)
+    progress.cancel = True
+    t = time.monotonic()
+    thread.join(60)
+    assert not thread.is_alive() and time.monotonic() - t < 5.0
+    assert len(errors) == 1 and isinstance(errors[0], engine.Cancelled)
+    assert "C.skeleton" not in bpy.data.objects

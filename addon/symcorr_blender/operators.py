@@ -306,29 +306,111 @@ class SYMCORR_OT_show_structure(NeedsSelection, GuardedOperator, bpy.types.Opera
 
 
 class SYMCORR_OT_match_selected(NeedsSelection, GuardedOperator, bpy.types.Operator):
-    """Match the two selected meshes (the active one is the target) with the panel's options"""
+    """Match the two selected meshes (the active one is the target) with the panel's options.
+    From the interface the work runs beside it: progress in the status bar, Esc cancels"""
 
     bl_idname = "symcorr.match_selected"
     bl_label = "Match Selected"
 
+    # Events that still reach the viewport while the match runs (looking around, not editing).
+    _VIEW_EVENTS = {'MOUSEMOVE', 'INBETWEEN_MOUSEMOVE', 'MIDDLEMOUSE', 'WHEELUPMOUSE', 'WHEELDOWNMOUSE',
+                    'TRACKPADPAN', 'TRACKPADZOOM', 'NDOF_MOTION'}
+
     def run(self, context):
         _leave_edit_mode(context)
         source, target = selected_pair(context)
-        settings = context.scene.symcorr
         t = time.monotonic()
-        result, text, notes = engine.match_objects(source, target, settings, context)
+        result, text, notes = engine.match_objects(source, target, context.scene.symcorr, context)
+        return self._finish(context, source, target, result, text, notes, time.monotonic() - t)
+
+    def _finish(self, context, source, target, result, text, notes, seconds):
+        settings = context.scene.symcorr
         links.store_result(source, target, text)
         if settings.draw_after_match:
             links.draw_links(context, source, target, result, settings.show_labels)
         n = len(result["matches"])
         msg = (f"{source.name} → {target.name}: {n} matches of {len(result['source']['feature_nodes'])} / "
-               f"{len(result['target']['feature_nodes'])} feature nodes ({settings.mode}, "
-               f"{time.monotonic() - t:.2f} s)")
+               f"{len(result['target']['feature_nodes'])} feature nodes ({settings.mode}, {seconds:.2f} s)")
         if n == 0 and result.get("reason"):
             msg += f"; no match: {result['reason']}"
         if notes:
             msg += "; " + "; ".join(notes)
         return msg
+
+    def invoke(self, context, event):
+        import threading
+
+        if bpy.app.background or context.window is None:
+            return self.execute(context)
+        settings = context.scene.symcorr
+        self._snapshot = _scene_snapshot()
+        try:
+            native.load()
+            _leave_edit_mode(context)
+            self._pair = selected_pair(context)
+            self._job = engine.MatchJob(*self._pair, settings)
+        except Exception as exc:
+            return self._failed(context, exc)
+        self._progress = engine.SharedProgress(engine.MatchJob.STEPS)
+        self._error = None
+        self._t0 = time.monotonic()
+
+        def work():
+            try:
+                self._job.compute(self._progress)
+            except BaseException as exc:  # reported on the main thread
+                self._error = exc
+
+        self._thread = threading.Thread(target=work, name="symcorr match", daemon=True)
+        wm = context.window_manager
+        self._timer = wm.event_timer_add(0.1, window=context.window)
+        wm.progress_begin(0, 100)
+        wm.modal_handler_add(self)
+        self._thread.start()
+        return {'RUNNING_MODAL'}
+
+    def modal(self, context, event):
+        if event.type == 'ESC' and event.value == 'PRESS':
+            self._progress.cancel = True
+        if self._thread.is_alive():
+            if event.type == 'TIMER':
+                context.window_manager.progress_update(self._progress.value)
+                state = "cancelling" if self._progress.cancel else "Esc to cancel"
+                context.workspace.status_text_set(
+                    f"SymCorr: {self._progress.stage} {self._progress.value:.0f} % ({state})")
+            return {'PASS_THROUGH'} if event.type in self._VIEW_EVENTS else {'RUNNING_MODAL'}
+        wm = context.window_manager
+        wm.event_timer_remove(self._timer)
+        wm.progress_end()
+        context.workspace.status_text_set(None)
+        if self._error is not None:
+            if isinstance(self._error, engine.Cancelled):
+                _roll_back(self._snapshot)
+                context.scene.symcorr.last_message = "match cancelled"
+                self.report({'WARNING'}, "SymCorr: match cancelled")
+                return {'CANCELLED'}
+            return self._failed(context, self._error)
+        try:
+            source, target = self._pair
+            result, text, notes = self._job.apply()
+            message = self._finish(context, source, target, result, text, notes, time.monotonic() - self._t0)
+        except Exception as exc:  # an object deleted meanwhile, ...
+            return self._failed(context, exc)
+        settings = context.scene.symcorr
+        settings.last_error = ""
+        settings.last_message = message
+        self.report({'INFO'}, message)
+        return {'FINISHED'}
+
+    def _failed(self, context, exc):
+        _roll_back(getattr(self, "_snapshot", _scene_snapshot()))
+        sc = native._module
+        if not isinstance(exc, (mesh_data.InputError, native.NativeModuleError, ReferenceError)) and (
+                sc is None or not isinstance(exc, sc.Error)):
+            traceback.print_exception(type(exc), exc, exc.__traceback__)
+        text = str(exc) if isinstance(exc, (mesh_data.InputError, native.NativeModuleError)) else \
+            f"{type(exc).__name__}: {exc}"
+        return self._fail(context.scene.symcorr, text)
 
 
 def selected_pair(context):
