@@ -282,3 +282,47 @@ def test_euler_keys_constraints_and_parenting_carry_over(addon):
     rig.location.x += 1.0
     bpy.context.view_layer.update()
     assert abs((tgt.matrix_world.translation - before).x - 1.0) < 1e-6
+
+
+def _posed_hand_motion(tgt, rig, hand):
+    """Mean displacement of the ``hand`` vertices when arm.L turns about its local x axis."""
+    rig.animation_data_clear()
+    pb = rig.pose.bones["arm.L"]
+    pb.rotation_mode = 'QUATERNION'
+    W = np.array([v.co[:] for v in tgt.data.vertices])
+    pb.rotation_quaternion = Quaternion((1, 0, 0), 0.8)
+    bpy.context.view_layer.update()
+    dg = bpy.context.evaluated_depsgraph_get()
+    ev = tgt.evaluated_get(dg).to_mesh()
+    E = np.array([v.co[:] for v in ev.vertices])
+    tgt.evaluated_get(dg).to_mesh_clear()
+    pb.rotation_quaternion = (1, 0, 0, 0)
+    return (E[hand] - W[hand]).mean(axis=0)
+
+
+def test_the_same_action_moves_a_turned_target_the_same_way(addon):
+    # The target's mesh data is turned 90° about z (the object transform stays identity): the
+    # transferred arm.L must swing the left hand the same way relative to the body.
+    src = add_shape("humanoid_feet", "Src", voxel=0.03)
+    plain = add_shape("humanoid_feet", "Plain", voxel=0.035)
+    turned = add_shape("humanoid_feet", "Turned", voxel=0.035)
+    Rz = np.array([[0.0, -1.0, 0.0], [1.0, 0.0, 0.0], [0.0, 0.0, 1.0]])
+    co = np.array([v.co[:] for v in turned.data.vertices]) @ Rz.T
+    turned.data.vertices.foreach_set("co", co.ravel())
+    turned.data.update()
+    rig_humanoid(src)
+    motions = {}
+    for tgt in (plain, turned):
+        select([src, tgt], tgt)
+        assert bpy.ops.symcorr.match_selected() == {"FINISHED"}
+        assert bpy.ops.symcorr.transfer_rig() == {"FINISHED"}
+        W = np.array([v.co[:] for v in tgt.data.vertices])
+        body = W @ Rz if tgt is turned else W  # back in the body's own frame
+        hand = np.flatnonzero((body[:, 0] > 0.55) & (body[:, 2] < 1.2))
+        assert len(hand) > 10
+        m = _posed_hand_motion(tgt, bpy.data.objects[f"{tgt.name}.rig"], hand)
+        motions[tgt.name] = m @ Rz if tgt is turned else m
+    a, b = motions["Plain"], motions["Turned"]
+    assert np.linalg.norm(a) > 0.1 and np.linalg.norm(b) > 0.1
+    cos = a @ b / (np.linalg.norm(a) * np.linalg.norm(b))
+    assert cos > math.cos(math.radians(15)), (a, b)

@@ -10,7 +10,10 @@ two legs are. A joint on no matched branch (beyond the last matched feature) is 
 surface around it instead: its ``ring`` (the k nearest source vertices) is mapped to the target by
 the dense landmark map (``symcorr.landmark_maps``, source → target); the target joint is the
 mapped ring's centroid plus the joint's offset from its own ring centroid, scaled by the ratio of
-the two rings' spreads (``map_points``). The new armature ``<target>.rig`` is a copy of the source armature
+the two rings' spreads (``map_points``). Each bone's roll turns with the body around it: its rest
+z axis is carried by the rotation that best maps the bone's rings onto their images
+(``local_rotation``, Kabsch), so that a bone-local rotation moves the target's limb the way it
+moves the source's, however the target's mesh data is turned. The new armature ``<target>.rig`` is a copy of the source armature
 (bone names, hierarchy, rolls, constraints) with moved joints, placed at the target's
 transform; the target gets the source's vertex groups and an Armature modifier; the source
 rig's action, if any, goes to the new rig: bone-local rotations carry over as they are, and
@@ -158,6 +161,42 @@ def _matched_nodes(result, PS, PT):
     return pairs
 
 
+def kabsch_rotation(X, Y):
+    """Proper rotation R minimising Σ |R (x − x̄) − (y − ȳ)|²; None when X is too flat or too thin
+    to fix one (smallest singular value below 1e-3 of the largest)."""
+    X, Y = np.asarray(X, dtype=float), np.asarray(Y, dtype=float)
+    H = (X - X.mean(axis=0)).T @ (Y - Y.mean(axis=0))
+    U, S, Vt = np.linalg.svd(H)
+    if S[0] <= 0 or S[2] < 1e-3 * S[0]:
+        return None
+    d = np.sign(np.linalg.det(Vt.T @ U.T)) or 1.0
+    return Vt.T @ np.diag([1.0, 1.0, d]) @ U.T
+
+
+def local_rotation(points, VS, VT, forward):
+    """How the body turns around ``points`` (source-local) on its way to the target: the Kabsch
+    rotation of their rings (the ``RING`` nearest source vertices of each) onto the rings' images
+    under ``forward``; None when it is not defined."""
+    ring = []
+    for p in np.asarray(points, dtype=float).reshape(-1, 3):
+        d2 = ((VS - p) ** 2).sum(axis=1)
+        ring.append(np.argpartition(d2, min(RING, len(d2) - 1))[:RING])
+    ring = np.unique(np.concatenate(ring))
+    if len(ring) < 4:
+        return None
+    return kabsch_rotation(VS[ring], VT[forward[ring]])
+
+
+def source_bone_z_axes(bones, to_source):
+    """Each bone's rest z axis (its roll) in the source mesh's local coordinates."""
+    M = np.array(to_source.to_3x3())
+    out = []
+    for b in bones:
+        z = M @ np.array(b.z_axis)
+        out.append(z / (np.linalg.norm(z) or 1.0))
+    return out
+
+
 def rig_scale(source_bones, target_bones):
     """Size ratio of two rigs with the same bones: summed bone lengths, target over source (1 if empty)."""
     ls = sum(b.length for b in source_bones)
@@ -250,11 +289,15 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     try:
         rolls = {b.name: b.roll for b in rig.data.edit_bones}
         n = len(bones)
+        z_local = source_bone_z_axes(bones, to_source)
         for i, b in enumerate(bones):
             eb = rig.data.edit_bones[b.name]
             eb.head = Vector(mapped[i])
             eb.tail = Vector(mapped[n + i])
             eb.roll = rolls[b.name]
+            R = local_rotation([heads[i], tails[i]], VS, VT, forward)
+            if R is not None:  # turn the bone's frame with the body around it (see the module comment)
+                eb.align_roll(Vector(R @ z_local[i]))
     finally:
         bpy.ops.object.mode_set(mode='OBJECT')
         rig.select_set(False)
