@@ -338,6 +338,20 @@ def test_labels(addon):
     a, b = _match_pair(translate=False)
     labels = [o for o in bpy.data.objects if o.type == 'FONT' and o.parent is bpy.data.objects["A→B links"]]
     assert len(labels) == len(json.loads(b["symcorr_match"])["matches"])
+    colours = {tuple(np.round(o.color[:3], 3)) for o in labels}
+    assert len(colours) == len(labels)
+    for o in labels:  # emissive in the link's colour (renders), upright without a camera, in front
+        mat = o.data.materials[0]
+        assert np.allclose(mat.diffuse_color[:3], o.color[:3], atol=2e-3)
+        assert any(n.type == 'EMISSION' for n in mat.node_tree.nodes)
+        assert o.show_in_front and abs(o.rotation_euler[0] - math.pi / 2) < 1e-6
+    # With a scene camera the labels face it.
+    cam = bpy.data.objects.new("Cam", bpy.data.cameras.new("Cam"))
+    bpy.context.scene.collection.objects.link(cam)
+    bpy.context.scene.camera = cam
+    assert op("draw_links")() == {"FINISHED"}
+    labels = [o for o in bpy.data.objects if o.type == 'FONT' and o.parent is bpy.data.objects["A→B links"]]
+    assert labels and all(c.type == 'TRACK_TO' and c.target is cam for o in labels for c in o.constraints)
 
 
 def test_inspect_link_highlights_its_nodes(addon):

@@ -96,6 +96,30 @@ def solid_colour_material(rgba):
     return mat
 
 
+def label_material(rgba):
+    """Emissive material of colour ``rgba`` for text labels (readable in renders whatever the
+    lighting; the same colour in Solid shading); one per colour."""
+    import bpy
+
+    r, g, b = (round(float(x), 3) for x in rgba[:3])
+    name = f"SymCorr label {r:.3f} {g:.3f} {b:.3f}"
+    mat = bpy.data.materials.get(name)
+    if mat is not None:
+        return mat
+    mat = bpy.data.materials.new(name)
+    mat.diffuse_color = (r, g, b, 1.0)
+    mat.use_nodes = True
+    nodes = mat.node_tree.nodes
+    for n in list(nodes):
+        nodes.remove(n)
+    out = nodes.new("ShaderNodeOutputMaterial")
+    em = nodes.new("ShaderNodeEmission")
+    em.inputs["Color"].default_value = (r, g, b, 1.0)
+    em.inputs["Strength"].default_value = 2.0
+    mat.node_tree.links.new(em.outputs["Emission"], out.inputs["Surface"])
+    return mat
+
+
 def assign_solid_colours(mesh, F, C):
     """Give each face the material of its first corner's colour (``solid_colour_material``)."""
     F = np.asarray(F, dtype=np.int64).reshape(-1, 3)

@@ -16,6 +16,7 @@ moves its ends of the links (the mesh data keeps the draw-time world positions;
 the evaluated mesh follows).
 """
 import json
+import math
 
 import numpy as np
 
@@ -245,10 +246,15 @@ def draw_links(context, source, target, result, labels=False):
         follow_objects(nodes, source, target, np.concatenate(sides))
 
     if labels:
+        camera = context.scene.camera
         for i in range(k):
             curve = bpy.data.curves.new(f"{name} label {i}", type='FONT')
             curve.body = f"{i}  {matches[i]['score']:.2f}"
-            curve.size = 0.03 * size
+            curve.size = 0.05 * size
+            curve.align_x = 'CENTER'
+            curve.extrude = 0.002 * size
+            curve.offset = 0.001 * size  # a little bolder
+            curve.materials.append(display.label_material(colours[i]))
             text = bpy.data.objects.new(f"{name} label {i}", curve)
             coll.objects.link(text)
             text.location = (sp[i] + tp[i]) / 2.0
@@ -256,6 +262,14 @@ def draw_links(context, source, target, result, labels=False):
             text["symcorr_role"] = "links_display"
             text["symcorr_links_of"] = name
             text.color = colours[i]
+            text.show_in_front = True
+            if camera is not None:  # the text faces the scene camera, so renders can read it
+                track = text.constraints.new('TRACK_TO')
+                track.target = camera
+                track.track_axis = 'TRACK_Z'
+                track.up_axis = 'UP_Y'
+            else:  # no camera: upright in the x–z plane, read from the front (−y)
+                text.rotation_euler = (math.pi / 2, 0.0, 0.0)
     for child in bpy.data.objects:  # tubes, node spheres, labels: removed with their links object
         if child.get("symcorr_links_of") == name:
             child["symcorr_pair"] = obj["symcorr_pair"]
