@@ -59,13 +59,13 @@ class SYMCORR_PT_main(bpy.types.Panel):
         col.prop(settings, "source_object")
         col.prop(settings, "target_object")
         if settings.source_object is None and settings.target_object is None:
-            col.label(text="Empty: selection (active = target)")
+            col.label(text="Empty: the selection")
         box.prop(settings, "mode", expand=True)
         row = box.row()
         row.prop(settings, "partial")
         row.prop(settings, "orientation")
         box.prop(settings, "max_tree_nodes")
-        box.prop(settings, "cache_dir")
+        box.prop(settings, "cache_dir", text="Cache")
         box.prop(settings, "custom_tolerances")
         if settings.custom_tolerances:
             col = box.column(align=True)
