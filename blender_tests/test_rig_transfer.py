@@ -322,6 +322,12 @@ def test_the_same_action_moves_a_turned_target_the_same_way(addon):
         assert len(hand) > 10
         m = _posed_hand_motion(tgt, bpy.data.objects[f"{tgt.name}.rig"], hand)
         motions[tgt.name] = m @ Rz if tgt is turned else m
+    # The joints themselves land where the plain target's are, turned with the data.
+    plain_rig, turned_rig = bpy.data.objects["Plain.rig"], bpy.data.objects["Turned.rig"]
+    for bone in plain_rig.data.bones:
+        other = turned_rig.data.bones[bone.name]
+        for x, y in ((bone.head_local, other.head_local), (bone.tail_local, other.tail_local)):
+            assert np.linalg.norm(Rz @ np.array(x) - np.array(y)) < 0.03 * 1.8, bone.name
     a, b = motions["Plain"], motions["Turned"]
     assert np.linalg.norm(a) > 0.1 and np.linalg.norm(b) > 0.1
     cos = a @ b / (np.linalg.norm(a) * np.linalg.norm(b))

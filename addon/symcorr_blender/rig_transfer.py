@@ -4,7 +4,8 @@ Bone joints lie inside the limbs, along the curve skeleton, so they are carried 
 joint whose nearest source skeleton node n lies on the skeleton path between two matched
 feature nodes a and b (the shortest such path: the branch it is on) goes to the same relative
 arc position t = d(a, n) / d(a, b) on the target's path between the matches of a and b, plus its
-offset from n scaled by the ratio of the two skeletons' radii there (``branch_points``). A shin
+offset from n scaled by the ratio of the two skeletons' radii there and turned as the whole body
+turns (the Kabsch rotation of the source vertices onto their images; ``branch_points``). A shin
 that ends at the source's paw therefore ends at the target's hoof, however differently long the
 two legs are. A joint on no matched branch (beyond the last matched feature) is carried by the
 surface around it instead: its ``ring`` (the k nearest source vertices) is mapped to the target by
@@ -80,12 +81,14 @@ def _dijkstra(adj, source):
     return dist, pred
 
 
-def branch_points(points, source_skeleton, target_skeleton, node_pairs):
+def branch_points(points, source_skeleton, target_skeleton, node_pairs, rotation=None):
     """Carry points along matched skeleton branches (see the module comment).
 
     ``source_skeleton`` / ``target_skeleton``: (positions #N×3, edges, radius #N) in the meshes'
-    local coordinates; ``node_pairs``: matched (source node, target node). Returns (#P×3 points,
-    #P bool: carried along a branch); points that are not get NaN rows.
+    local coordinates; ``node_pairs``: matched (source node, target node); ``rotation`` (3×3,
+    optional): how the body turns from source to target, applied to each point's offset from its
+    skeleton node. Returns (#P×3 points, #P bool: carried along a branch); points that are not get
+    NaN rows.
     """
     PS, ES, RS = (np.asarray(a, dtype=float) if i != 1 else a for i, a in enumerate(source_skeleton))
     PT, ET, RT = (np.asarray(a, dtype=float) if i != 1 else a for i, a in enumerate(target_skeleton))
@@ -136,7 +139,8 @@ def branch_points(points, source_skeleton, target_skeleton, node_pairs):
         else:
             base, radius = PT[q], RT[q]
         scale = radius / RS[n] if RS[n] > 1e-12 else 1.0
-        out[k] = base + (p - PS[n]) * scale
+        offset = (p - PS[n]) * scale
+        out[k] = base + (rotation @ offset if rotation is not None else offset)
         ok[k] = True
     return out, ok
 
@@ -257,7 +261,8 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
         skel_s, skel_t = _skeleton_arrays(sc, source, VS, FS), _skeleton_arrays(sc, target, VT, FT)
         node_pairs = _matched_nodes(result, skel_s[0], skel_t[0])
         if node_pairs:
-            along, on_branch = branch_points(joints, skel_s, skel_t, node_pairs)
+            body = kabsch_rotation(VS, VT[forward])  # the whole body's turn, for the joints' offsets
+            along, on_branch = branch_points(joints, skel_s, skel_t, node_pairs, rotation=body)
             mapped[on_branch] = along[on_branch]
 
     name = f"{target.name}.rig"
