@@ -110,12 +110,7 @@ class SharedProgress(Progress):
     work with ``Cancelled`` once ``cancel`` is set."""
 
     def __init__(self, steps):
-        self.wm = None
-        self.steps = steps
-        self.total = float(sum(w for _, w in steps)) or 1.0
-        self.done = 0.0
-        self.step = 0
-        self.last_print = 0.0
+        super().__init__(None, steps)  # no window manager: nothing shown from this thread
         self.value = 0.0
         self.stage = steps[0][0] if steps else ""
         self.cancel = False
@@ -146,8 +141,9 @@ class ShapeJob:
         self.skeleton = None       # given (from the skeleton object) or extracted by compute
         self.extracted = False
         self.prepared = None
-        self.through_disk = self.cache and skeleton_object.skeleton_object_of(mesh_obj) is None
-        if skeleton_object.skeleton_object_of(mesh_obj) is not None:
+        has_skeleton = skeleton_object.skeleton_object_of(mesh_obj) is not None
+        self.through_disk = self.cache and not has_skeleton
+        if has_skeleton:
             sc = module()
             self.skeleton, edited = skeleton_object.read_skeleton_object(mesh_obj, sc, self.V, self.F)
             if edited:

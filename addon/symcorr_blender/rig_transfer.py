@@ -21,8 +21,6 @@ rig's action, if any, goes to the new rig: bone-local rotations carry over as th
 bone translations (root motion) are scaled by the size ratio of the two rigs (``rig_scale``), in
 a copy ``<action>.<target>`` when that ratio is not 1, so the source keeps its own action.
 """
-import heapq
-
 import numpy as np
 
 from . import mesh_data, skeleton_object, transfer
@@ -40,12 +38,21 @@ def source_armature(mesh_obj):
     return None
 
 
-def map_points(points, VS, VT, forward):
-    """Carry points in source-local coordinates to target-local ones (see the module comment)."""
+def rings(points, VS):
+    """The ``RING`` nearest source vertices of each point (one index array per point)."""
     out = []
     for p in np.asarray(points, dtype=float).reshape(-1, 3):
         d2 = ((VS - p) ** 2).sum(axis=1)
-        ring = np.argpartition(d2, min(RING, len(d2) - 1))[:RING]
+        out.append(np.argpartition(d2, min(RING, len(d2) - 1))[:RING])
+    return out
+
+
+def map_points(points, VS, VT, forward, point_rings=None):
+    """Carry points in source-local coordinates to target-local ones (see the module comment);
+    ``point_rings``: their ``rings`` when already known."""
+    out = []
+    points = np.asarray(points, dtype=float).reshape(-1, 3)
+    for p, ring in zip(points, point_rings if point_rings is not None else rings(points, VS)):
         cs = VS[ring].mean(axis=0)
         ct = VT[forward[ring]].mean(axis=0)
         rs = np.sqrt(((VS[ring] - cs) ** 2).sum(axis=1).mean())
@@ -55,89 +62,48 @@ def map_points(points, VS, VT, forward):
     return np.array(out).reshape(-1, 3)
 
 
-def _graph(positions, edges):
-    adj = [[] for _ in range(len(positions))]
-    for a, b in edges:
-        w = float(np.linalg.norm(positions[a] - positions[b]))
-        adj[a].append((b, w))
-        adj[b].append((a, w))
-    return adj
-
-
-def _dijkstra(adj, source):
-    """Distances and predecessors from ``source`` (ties by node id: deterministic)."""
-    dist = np.full(len(adj), np.inf)
-    pred = np.full(len(adj), -1, dtype=np.int64)
-    dist[source] = 0.0
-    heap = [(0.0, source)]
-    while heap:
-        d, u = heapq.heappop(heap)
-        if d > dist[u]:
-            continue
-        for v, w in adj[u]:
-            if d + w < dist[v]:
-                dist[v], pred[v] = d + w, u
-                heapq.heappush(heap, (d + w, v))
-    return dist, pred
-
-
-def branch_points(points, source_skeleton, target_skeleton, node_pairs, rotation=None):
+def branch_points(sc, points, source_skeleton, target_skeleton, node_pairs, rotation=None):
     """Carry points along matched skeleton branches (see the module comment).
 
-    ``source_skeleton`` / ``target_skeleton``: (positions #N×3, edges, radius #N) in the meshes'
-    local coordinates; ``node_pairs``: matched (source node, target node); ``rotation`` (3×3,
-    optional): how the body turns from source to target, applied to each point's offset from its
-    skeleton node. Returns (#P×3 points, #P bool: carried along a branch); points that are not get
-    NaN rows.
+    ``source_skeleton`` / ``target_skeleton``: native skeletons in the meshes' local coordinates;
+    ``node_pairs``: matched (source node, target node); ``rotation`` (3×3, optional): how the body
+    turns from source to target, applied to each point's offset from its skeleton node. Returns
+    (#P×3 points, #P bool: carried along a branch); points that are not get NaN rows.
     """
-    PS, ES, RS = (np.asarray(a, dtype=float) if i != 1 else a for i, a in enumerate(source_skeleton))
-    PT, ET, RT = (np.asarray(a, dtype=float) if i != 1 else a for i, a in enumerate(target_skeleton))
+    PS, RS = np.asarray(source_skeleton.positions), np.asarray(source_skeleton.radius)
+    PT, RT = np.asarray(target_skeleton.positions), np.asarray(target_skeleton.radius)
     points = np.asarray(points, dtype=float).reshape(-1, 3)
     out = np.full((len(points), 3), np.nan)
     ok = np.zeros(len(points), dtype=bool)
     pairs = sorted({(int(a), int(b)) for a, b in node_pairs})
     if len(pairs) < 2 or not len(PS) or not len(PT):
         return out, ok
-    adj_s, adj_t = _graph(PS, ES), _graph(PT, ET)
-    from_s = [_dijkstra(adj_s, a)[0] for a, _ in pairs]
-    from_t = {}
-    total = float(sum(w for row in adj_s for _, w in row)) / 2 or 1.0
+    D = np.asarray(sc.skeleton_distances(source_skeleton))
+    finite = D[np.isfinite(D)]
+    tol = 1e-9 * (finite.max() if len(finite) else 1.0)
+    src = np.array([a for a, _ in pairs])
+    length = D[np.ix_(src, src)]
+    usable = np.triu(np.isfinite(length) & (length > 0), 1)
     for k, p in enumerate(points):
         n = int(np.argmin(((PS - p) ** 2).sum(axis=1)))
-        best = None
-        for i in range(len(pairs)):
-            for j in range(i + 1, len(pairs)):
-                length = from_s[i][pairs[j][0]]
-                if not np.isfinite(length) or length <= 0:
-                    continue
-                if from_s[i][n] + from_s[j][n] - length > 1e-9 * total:
-                    continue  # n is not on the path between the two matched nodes
-                if best is None or length < best[0]:
-                    best = (length, i, j)
-        if best is None:
+        # The shortest path between two matched nodes that passes through n: the branch n is on.
+        through = D[src, n][:, None] + D[src, n][None, :] - length <= tol
+        candidates = np.argwhere(through & usable)
+        if not len(candidates):
             continue
-        length, i, j = best
-        t = from_s[i][n] / length
-        bi, bj = pairs[i][1], pairs[j][1]
-        if bi not in from_t:
-            from_t[bi] = _dijkstra(adj_t, bi)
-        dist, pred = from_t[bi]
-        if not np.isfinite(dist[bj]):
+        i, j = min(candidates.tolist(), key=lambda c: (length[c[0], c[1]], c[0], c[1]))
+        t = D[src[i], n] / length[i, j]
+        path = list(sc.skeleton_shortest_path(target_skeleton, pairs[i][1], pairs[j][1]))
+        if len(path) < 1:
             continue
-        path = [bj]
-        while path[-1] != bi:
-            path.append(int(pred[path[-1]]))
-        path.reverse()
-        arc = dist[path]
-        m = int(np.searchsorted(arc, t * arc[-1]))
-        m = min(m, len(path) - 1)
-        q = path[m]
+        arc = np.concatenate([[0.0], np.cumsum(np.linalg.norm(np.diff(PT[path], axis=0), axis=1))])
+        m = min(int(np.searchsorted(arc, t * arc[-1])), len(path) - 1)
         if m > 0 and arc[m] > arc[m - 1]:  # interpolate between the two nodes around t
             s = (t * arc[-1] - arc[m - 1]) / (arc[m] - arc[m - 1])
-            base = (1 - s) * PT[path[m - 1]] + s * PT[q]
-            radius = (1 - s) * RT[path[m - 1]] + s * RT[q]
+            base = (1 - s) * PT[path[m - 1]] + s * PT[path[m]]
+            radius = (1 - s) * RT[path[m - 1]] + s * RT[path[m]]
         else:
-            base, radius = PT[q], RT[q]
+            base, radius = PT[path[m]], RT[path[m]]
         scale = radius / RS[n] if RS[n] > 1e-12 else 1.0
         offset = (p - PS[n]) * scale
         out[k] = base + (rotation @ offset if rotation is not None else offset)
@@ -145,9 +111,8 @@ def branch_points(points, source_skeleton, target_skeleton, node_pairs, rotation
     return out, ok
 
 
-def _skeleton_arrays(sc, mesh_obj, V, F):
-    s, _ = skeleton_object.read_skeleton_object(mesh_obj, sc, V, F)
-    return np.asarray(s.positions), [tuple(e) for e in np.asarray(s.edges)], np.asarray(s.radius)
+def _skeleton_of(sc, mesh_obj, V, F):
+    return skeleton_object.read_skeleton_object(mesh_obj, sc, V, F)[0]
 
 
 def _matched_nodes(result, PS, PT):
@@ -177,15 +142,10 @@ def kabsch_rotation(X, Y):
     return Vt.T @ np.diag([1.0, 1.0, d]) @ U.T
 
 
-def local_rotation(points, VS, VT, forward):
-    """How the body turns around ``points`` (source-local) on its way to the target: the Kabsch
-    rotation of their rings (the ``RING`` nearest source vertices of each) onto the rings' images
-    under ``forward``; None when it is not defined."""
-    ring = []
-    for p in np.asarray(points, dtype=float).reshape(-1, 3):
-        d2 = ((VS - p) ** 2).sum(axis=1)
-        ring.append(np.argpartition(d2, min(RING, len(d2) - 1))[:RING])
-    ring = np.unique(np.concatenate(ring))
+def local_rotation(point_rings, VS, VT, forward):
+    """How the body turns around some points on its way to the target: the Kabsch rotation of
+    their ``rings`` onto the rings' images under ``forward``; None when it is not defined."""
+    ring = np.unique(np.concatenate(point_rings))
     if len(ring) < 4:
         return None
     return kabsch_rotation(VS[ring], VT[forward[ring]])
@@ -246,7 +206,7 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     arm = source_armature(source)
     if arm is None:
         raise mesh_data.InputError(f"'{source.name}' has no armature (Armature modifier or armature parent)")
-    backward, forward, VS, VT = transfer.vertex_maps(sc, source, target, result, "a rig transfer")
+    backward, forward, VS, FS, VT, FT = transfer.vertex_maps(sc, source, target, result, "a rig transfer")
 
     # joints in source-local coordinates
     to_source = source.matrix_world.inverted() @ arm.matrix_world
@@ -254,15 +214,14 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     heads = [to_source @ b.head_local for b in bones]
     tails = [to_source @ b.tail_local for b in bones]
     joints = [tuple(v) for v in heads + tails]
-    mapped = map_points(joints, VS, VT, forward)
+    joint_rings = rings(joints, VS)
+    mapped = map_points(joints, VS, VT, forward, joint_rings)
     if skeleton_object.skeleton_object_of(source) is not None and skeleton_object.skeleton_object_of(target):
-        FS = mesh_data.mesh_arrays(source)[1]
-        FT = mesh_data.mesh_arrays(target)[1]
-        skel_s, skel_t = _skeleton_arrays(sc, source, VS, FS), _skeleton_arrays(sc, target, VT, FT)
-        node_pairs = _matched_nodes(result, skel_s[0], skel_t[0])
+        skel_s, skel_t = _skeleton_of(sc, source, VS, FS), _skeleton_of(sc, target, VT, FT)
+        node_pairs = _matched_nodes(result, np.asarray(skel_s.positions), np.asarray(skel_t.positions))
         if node_pairs:
             body = kabsch_rotation(VS, VT[forward])  # the whole body's turn, for the joints' offsets
-            along, on_branch = branch_points(joints, skel_s, skel_t, node_pairs, rotation=body)
+            along, on_branch = branch_points(sc, joints, skel_s, skel_t, node_pairs, rotation=body)
             mapped[on_branch] = along[on_branch]
 
     name = f"{target.name}.rig"
@@ -300,7 +259,7 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
             eb.head = Vector(mapped[i])
             eb.tail = Vector(mapped[n + i])
             eb.roll = rolls[b.name]
-            R = local_rotation([heads[i], tails[i]], VS, VT, forward)
+            R = local_rotation([joint_rings[i], joint_rings[n + i]], VS, VT, forward)
             if R is not None:  # turn the bone's frame with the body around it (see the module comment)
                 eb.align_roll(Vector(R @ z_local[i]))
     finally:

@@ -42,11 +42,11 @@ def vertex_map(sc, source, target, result):
 
 
 def vertex_maps(sc, source, target, result, what="a transfer"):
-    """Both dense maps from one descriptor computation, plus the local vertex arrays:
-    ``(target → source, source → target, VS, VT)``."""
+    """Both dense maps from one descriptor computation, plus the local mesh arrays:
+    ``(target → source, source → target, VS, FS, VT, FT)``."""
     pairs, VS, FS, VT, FT = _checked_inputs(source, target, result, what)
     to_source, to_target = sc.landmark_maps(VS, FS, VT, FT, pairs)
-    return np.asarray(to_source, dtype=np.int64), np.asarray(to_target, dtype=np.int64), VS, VT
+    return np.asarray(to_source, dtype=np.int64), np.asarray(to_target, dtype=np.int64), VS, FS, VT, FT
 
 
 def transfer_vertex_groups(source, target, vmap):

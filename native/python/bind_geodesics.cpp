@@ -39,6 +39,10 @@ void bind_geodesics(py::module_& m) {
   m.def(
       "skeleton_distances", [](const Skeleton& s) { return skeleton_all_pairs_distances(s); }, py::arg("skeleton"),
       "All-pairs graph distances along skeleton edges (N×N, +inf between disconnected parts).");
+  m.def(
+      "skeleton_shortest_path", [](const Skeleton& s, int a, int b) { return skeleton_shortest_path(s, a, b); },
+      py::arg("skeleton"), py::arg("a"), py::arg("b"),
+      "Node ids of a shortest skeleton path from a to b ([a] when a == b, [] when b is unreachable).");
 }
 
 }  // namespace symcorr::python

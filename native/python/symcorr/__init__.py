@@ -31,6 +31,7 @@ from ._native import (  # noqa: F401
     read_mesh,
     read_skeleton,
     skeleton_distances,
+    skeleton_shortest_path,
     validate_mesh,
     write_mesh,
     write_skeleton,

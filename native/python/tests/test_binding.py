@@ -99,6 +99,15 @@ def test_skeleton_of_generated_shape_from_cli_demo(symcorr, cli, tmp_path):
     # All-pairs skeleton distances are symmetric and zero on the diagonal.
     D = symcorr.skeleton_distances(sk)
     assert np.allclose(D, D.T) and np.allclose(np.diag(D), 0)
+    # A shortest path runs along edges and is as long as the distance between its ends.
+    ends = [i for i, k in enumerate(sk.kinds) if k == "end"]
+    path = list(symcorr.skeleton_shortest_path(sk, ends[0], ends[1]))
+    assert path[0] == ends[0] and path[-1] == ends[1]
+    edges = {tuple(sorted(e)) for e in np.asarray(sk.edges).tolist()}
+    assert all(tuple(sorted(e)) in edges for e in zip(path, path[1:]))
+    P = np.asarray(sk.positions)
+    assert np.isclose(np.linalg.norm(np.diff(P[path], axis=0), axis=1).sum(), D[ends[0], ends[1]])
+    assert list(symcorr.skeleton_shortest_path(sk, ends[0], ends[0])) == [ends[0]]
 
 
 def test_progress_callback_is_called(symcorr, tmp_path, cli):

@@ -49,6 +49,32 @@ void check_orientation(const TriangleMesh& m, double& inconsistent_fraction, dou
   }
 }
 
+// The partners of the pairs found from the shape's main symmetry axis (the one most pairs were
+// found from), -1 elsewhere: the body's left-right direction is that axis's
+// (features/side_relation.h); pairs of other axes (the fingers of one hand) are local symmetries
+// and count as unpaired features there.
+std::vector<int> main_axis_partners(const PreparedShape& S) {
+  const int N = S.skeleton.n_nodes();
+  std::vector<int> axis_of_node(N, -1);
+  for (size_t a = 0; a < S.symmetry.axes.size(); ++a)
+    for (int n : S.symmetry.axes[a])
+      if (n >= 0 && n < N && axis_of_node[n] < 0) axis_of_node[n] = static_cast<int>(a);
+  std::vector<int> pair_axis(S.features.size(), -1), pairs_on_axis(S.symmetry.axes.size(), 0);
+  for (size_t f = 0; f < S.features.size(); ++f) {
+    const int node = S.features[f].node;
+    const int core = node < static_cast<int>(S.symmetry.symmetry_core.size()) ? S.symmetry.symmetry_core[node] : -1;
+    if (S.partner[f] >= 0 && core >= 0 && core < N) pair_axis[f] = axis_of_node[core];
+    if (pair_axis[f] >= 0) ++pairs_on_axis[pair_axis[f]];
+  }
+  std::vector<int> partner(S.features.size(), -1);
+  if (pairs_on_axis.empty()) return partner;
+  const int main_axis =
+      static_cast<int>(std::max_element(pairs_on_axis.begin(), pairs_on_axis.end()) - pairs_on_axis.begin());
+  for (size_t f = 0; f < S.features.size(); ++f)
+    if (pair_axis[f] == main_axis && pair_axis[S.partner[f]] == main_axis) partner[f] = S.partner[f];
+  return partner;
+}
+
 }  // namespace
 
 void validate_options(const PrepareOptions& o) {
@@ -465,29 +491,7 @@ PreparedShape prepare_shape(const TriangleMesh& mesh, const PrepareOptions& opt,
   // The limbs' sides from their distal bends: skeleton positions only, so neither the surface
   // orientation nor the canonical forms play a part.
   S.limb_bend = limb_bend_chirality(sk, S.features, S.partner);
-  {
-    // The body's left-right direction is that of its main symmetry axis, the one most pairs were
-    // found from (features/side_relation.h); pairs of other axes (the fingers of one hand) are
-    // local symmetries and count as unpaired features there.
-    std::vector<int> axis_of_node(N, -1);
-    for (size_t a = 0; a < S.symmetry.axes.size(); ++a)
-      for (int n : S.symmetry.axes[a])
-        if (n >= 0 && n < N && axis_of_node[n] < 0) axis_of_node[n] = static_cast<int>(a);
-    std::vector<int> pair_axis(S.features.size(), -1), pairs_on_axis(S.symmetry.axes.size(), 0);
-    for (size_t f = 0; f < S.features.size(); ++f) {
-      const int node = S.features[f].node;
-      const int core = node < static_cast<int>(S.symmetry.symmetry_core.size()) ? S.symmetry.symmetry_core[node] : -1;
-      if (S.partner[f] >= 0 && core >= 0 && core < N) pair_axis[f] = axis_of_node[core];
-      if (pair_axis[f] >= 0) ++pairs_on_axis[pair_axis[f]];
-    }
-    const int main_axis = pairs_on_axis.empty() ? -1
-                              : static_cast<int>(std::max_element(pairs_on_axis.begin(), pairs_on_axis.end()) -
-                                                 pairs_on_axis.begin());
-    std::vector<int> body_partner(S.features.size(), -1);
-    for (size_t f = 0; f < S.features.size(); ++f)
-      if (main_axis >= 0 && pair_axis[f] == main_axis && pair_axis[S.partner[f]] == main_axis) body_partner[f] = S.partner[f];
-    S.side_relation = side_relations(sk, S.features, body_partner);
-  }
+  S.side_relation = side_relations(sk, S.features, main_axis_partners(S));
   report_progress(opt.progress, "prepare", 1.0);
   return S;
 }
