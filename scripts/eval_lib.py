@@ -7,6 +7,8 @@ import math
 import os
 import re
 
+import time
+
 import numpy as np
 
 RHO = 0.1  # landmark-to-feature radius, in units of sqrt(area)
@@ -670,19 +672,25 @@ def two_humans(V, F, L):
 # --------------------------------------------------------------------------- dense map
 
 def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU):
-    """The dense map the add-on transfers with — ``symcorr.landmark_maps`` from the matched
-    features' surface vertices, source → target — scored like the Princeton protocol on ``rows``
-    ground-truth points spread evenly over the ground truth (every (n/rows)-th vertex of an
-    ``index`` pair, every (k/rows)-th row of a ``dense`` pair): the share within tau·sqrt(A_T)
-    (geodesic on the target), its mean error in sqrt(A_T) units and, for ``dense`` pairs, the share
-    within tau of the truth or of its left/right swap. None when fewer than three matches."""
+    """The dense maps of a result scored like the Princeton protocol on ``rows`` ground-truth
+    points spread evenly over the ground truth (every (n/rows)-th vertex of an ``index`` pair,
+    every (k/rows)-th row of a ``dense`` pair): the landmark map (``symcorr.landmark_maps`` from
+    the matched features' surface vertices, source → target) and the refined surface map
+    (``symcorr.dense_map``; a point's error is the barycentric mix of its face corners' geodesic
+    errors). For each: the share within tau·sqrt(A_T) (geodesic on the target), within 0.1, its
+    mean error in sqrt(A_T) units and, for ``dense`` pairs, the share within tau of the truth or of
+    its left/right swap. None when fewer than three matches."""
     sv = {f["id"]: int(f["surface_vertex"]) for f in result["source"]["feature_nodes"]}
     tv = {f["id"]: int(f["surface_vertex"]) for f in result["target"]["feature_nodes"]}
     pairs = [(sv[m["source"]], tv[m["target"]]) for m in result["matches"]]
     if len({p for p in pairs}) < 3:
         return None
-    _, to_target = symcorr.landmark_maps(S.V, S.F.astype(np.int32), T.V, T.F.astype(np.int32), pairs)
+    FS, FT = S.F.astype(np.int32), T.F.astype(np.int32)
+    _, to_target = symcorr.landmark_maps(S.V, FS, T.V, FT, pairs)
     to_target = np.asarray(to_target, dtype=np.int64)
+    t0 = time.perf_counter()
+    refined = symcorr.dense_map(S.V, FS, T.V, FT, pairs)
+    refined_s = time.perf_counter() - t0
     if gt.form == "index":
         src = np.unique(np.linspace(0, S.n - 1, rows).astype(np.int64))
         truth, swap = src, None
@@ -692,11 +700,26 @@ def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU):
         truth = np.array([gt.strict_lm[i][0] for i in k], dtype=np.int64)
         swap = np.array([gt.swap_lm[i][0] for i in k], dtype=np.int64)
     solver = T.solver()
+    cols = np.arange(len(truth))
+    face = np.asarray(refined["to_target"]["face"], dtype=np.int64)[src]
+    bary = np.asarray(refined["to_target"]["barycentric"], dtype=float)[src]
+    corners = FT[face]
+
+    def errors(D):
+        lm = D[to_target[src], cols] / T.sqrt_area
+        rf = (D[corners, cols[:, None]] * bary).sum(axis=1) / T.sqrt_area
+        return lm, rf
+
     D = np.asarray(solver.distances([int(v) for v in truth]), dtype=float).reshape(T.n, len(truth))
-    err = D[to_target[src], np.arange(len(truth))] / T.sqrt_area
-    out = {"points": int(len(truth)), "within": float(np.mean(err <= tau)), "mean_error": float(np.mean(err))}
+    err, rerr = errors(D)
+    out = {"points": int(len(truth)), "within": float(np.mean(err <= tau)), "mean_error": float(np.mean(err)),
+           "within_01": float(np.mean(err <= 0.1)),
+           "refined_within": float(np.mean(rerr <= tau)), "refined_within_01": float(np.mean(rerr <= 0.1)),
+           "refined_mean_error": float(np.mean(rerr)), "refined_s": refined_s,
+           "refined_timings_ms": {k: float(v) for k, v in refined["timings_ms"].items()}}
     if swap is not None:
         Ds = np.asarray(solver.distances([int(v) for v in swap]), dtype=float).reshape(T.n, len(swap))
-        es = Ds[to_target[src], np.arange(len(swap))] / T.sqrt_area
+        es, res = errors(Ds)
         out["within_flip"] = float(np.mean(np.minimum(err, es) <= tau))
+        out["refined_within_flip"] = float(np.mean(np.minimum(rerr, res) <= tau))
     return out

@@ -705,24 +705,32 @@ def halves_table(rows, modes):
             out += ["", "Tuning − validation gap (%s, mean P strict over categories): %+.3f" % (m, a - b)]
     dense = [r for r in rows if r.get("dense_map")]
     if dense:
-        out += ["", "Dense map of the result (`symcorr.landmark_maps`, what the add-on transfers with) on the "
-                "same-class pairs: share of %d ground-truth points within %.2f·sqrt(A_T) (target ≥ 0.95 on every "
-                "pair); `flip` also accepts the left/right swap (dense ground truth only)." %
-                (dense[0]["dense_map"]["points"], E.TAU), "",
-                "| half | category | source | target | mode | within | within (flip) | mean error |",
-                "|---|---|---|---|---|---:|---:|---:|"]
+        out += ["", "Dense maps of the result on the same-class pairs: the landmark map (`symcorr.landmark_maps`) and "
+                "the refined surface map (`symcorr.dense_map`, ZoomOut from the landmark map). Share of %d "
+                "ground-truth points within %.2f·sqrt(A_T) (target ≥ 0.95 on every pair) and within 0.1, mean "
+                "error in sqrt(A_T); `flip` also accepts the left/right swap (dense ground truth only); time of the "
+                "refined map (bases included)." % (dense[0]["dense_map"]["points"], E.TAU), "",
+                "| half | category | source | target | mode | landmark ≤ 0.25 | ≤ 0.1 | (flip) | mean | "
+                "refined ≤ 0.25 | ≤ 0.1 | (flip) | mean | time s |",
+                "|---|---|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
         for r in dense:
             d = r["dense_map"]
-            out.append("| %s | %s | %s | %s | %s | %.2f | %s | %.3f |" % (
+            out.append("| %s | %s | %s | %s | %s | %.2f | %.2f | %s | %.3f | %.2f | %.2f | %s | %.3f | %.2f |" % (
                 r.get("half", "-"), r["category"], mesh_label(r["source"]), mesh_label(r["target"]), r["mode"],
-                d["within"], fmt(d.get("within_flip")), d["mean_error"]))
+                d["within"], d["within_01"], fmt(d.get("within_flip")), d["mean_error"],
+                d["refined_within"], d["refined_within_01"], fmt(d.get("refined_within_flip")),
+                d["refined_mean_error"], d["refined_s"]))
         for h in HALVES:
             for m in modes:
-                ds = [r["dense_map"]["within"] for r in dense if r.get("half") == h and r["mode"] == m]
-                if ds:
-                    out.append("")
-                    out.append("%s, %s: %d of %d same-class pairs ≥ 0.95 (mean %.3f, worst %.2f)." % (
-                        h, m, sum(d >= 0.95 for d in ds), len(ds), sum(ds) / len(ds), min(ds)))
+                for key, label in (("within", "landmark map"), ("refined_within", "refined map")):
+                    ds = [r["dense_map"][key] for r in dense if r.get("half") == h and r["mode"] == m]
+                    if ds:
+                        me = [r["dense_map"][key.replace("within", "mean_error")] for r in dense
+                              if r.get("half") == h and r["mode"] == m]
+                        out.append("")
+                        out.append("%s, %s, %s: %d of %d same-class pairs ≥ 0.95 (mean %.3f, worst %.2f; "
+                                   "mean error %.3f)." % (h, m, label, sum(d >= 0.95 for d in ds), len(ds),
+                                                          sum(ds) / len(ds), min(ds), sum(me) / len(me)))
     return out
 
 

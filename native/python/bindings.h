@@ -34,5 +34,6 @@ void bind_geodesics(py::module_& m);
 void bind_match(py::module_& m);
 void bind_shapes(py::module_& m);
 void bind_transfer(py::module_& m);
+void bind_dense(py::module_& m);
 
 }  // namespace symcorr::python

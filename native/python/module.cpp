@@ -10,4 +10,5 @@ PYBIND11_MODULE(_native, m) {
   symcorr::python::bind_match(m);
   symcorr::python::bind_shapes(m);
   symcorr::python::bind_transfer(m);
+  symcorr::python::bind_dense(m);
 }

@@ -25,6 +25,8 @@ from ._native import (  # noqa: F401
     icd,
     landmark_map,
     landmark_maps,
+    laplace_basis,
+    dense_map,
     make_shape,
     oriented_canonical_form,
     parse_mesh,

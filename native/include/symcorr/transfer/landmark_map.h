@@ -4,11 +4,19 @@
 /// landmark vertices (the matched feature nodes' surface vertices).
 ///
 /// Each vertex gets a descriptor: its heat-method geodesic distances to the
-/// landmarks of its mesh, divided by sqrt(area) of that mesh. A target vertex
-/// maps to the source vertex with the nearest descriptor (k-d tree, nanoflann).
-/// With landmarks spread over the shape (ends and junctions on both sides of a
-/// symmetric body) the descriptor tells left from right and limb from limb;
-/// it is what the Blender add-on uses to transfer attributes and skin weights.
+/// landmarks of its mesh, divided by sqrt(area) of that mesh, and orientation
+/// columns. A target vertex maps to the source vertex with the nearest descriptor
+/// (k-d tree, nanoflann). With landmarks spread over the shape (ends and junctions
+/// on both sides of a symmetric body) the distances tell left from right and limb
+/// from limb, but not the front of a torso from its back, which lie at the same
+/// distances from hands, feet and head. The orientation columns do: for each
+/// landmark i and the landmark j farthest from it (on both meshes together), the outward
+/// normal's component of ĝ_i × ĝ_j, the cross product of the unit gradients of
+/// the two distance functions (in [−1, 1]; opposite on the front and the back, and
+/// unchanged by a bending of the surface). Outward is decided per connected
+/// component by the sign of its enclosed volume. The block is weighted by
+/// 0.1·sqrt(k / P) for k landmarks and P pairs. This map is what the Blender
+/// add-on transfers with, and the start of the refined map (dense/dense_map.h).
 /// Not part of the thesis.
 #include <utility>
 #include <vector>

@@ -1,0 +1,58 @@
+#pragma once
+/// \file dense_map.h
+/// \brief The dense surface map of a correspondence: every vertex of each shape mapped to a point
+/// (face + barycentric coordinates) of the other, refined from the matched features.
+/// \ingroup dense
+///
+/// 1. The landmark map (transfer/landmark_map.h) gives every vertex an image from its geodesic
+///    distances to the matched features' surface vertices; it carries the correspondence's
+///    decisions (which limb is which, left and right) but is coarse.
+/// 2. ZoomOut (zoomout.h) turns it into a functional map in the Laplace–Beltrami bases
+///    (laplace_basis.h) of both shapes, `basis_size` eigenfunctions, on farthest-point samples.
+/// 3. Every vertex of each shape is projected onto the other surface through the final
+///    embedding (surface_map.h), starting from the image of its nearest sample.
+#include <utility>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "symcorr/core/mesh.h"
+#include "symcorr/core/timer.h"
+#include "symcorr/dense/laplace_basis.h"
+#include "symcorr/dense/surface_map.h"
+#include "symcorr/dense/zoomout.h"
+
+namespace symcorr {
+
+/// Options of `dense_map`.
+struct DenseMapOptions {
+  int basis_size = 100;  ///< eigenfunctions per shape (ZoomOut's final size); ≥ 2
+  int start_size = 20;   ///< ZoomOut's first size; 1 ≤ start_size ≤ basis_size
+  int step = 5;          ///< ZoomOut's size increment; ≥ 1
+  int samples = 1500;    ///< farthest-point samples per shape for the ZoomOut rounds; ≥ 10
+};
+
+/// The dense map in both directions and what it was made from.
+struct DenseMap {
+  SurfaceMap to_target;             ///< per source vertex: its point on the target
+  SurfaceMap to_source;             ///< per target vertex: its point on the source
+  Eigen::MatrixXd functional_map;   ///< basis_size², source coefficients → target coefficients
+  StageTimings timings;             ///< per step (bases, landmark_map, samples, zoomout, projection), ms
+};
+
+/// \brief Check the options' ranges. \throw InvalidInputError naming the option.
+void validate_options(const DenseMapOptions& options);
+
+/// \brief The dense map of a correspondence given as landmark pairs (source vertex, target vertex).
+/// Computes both shapes' bases; use the overload below to reuse bases across pairs.
+/// \throw InvalidInputError for fewer than three distinct pairs, vertices out of range, meshes
+///        with fewer vertices than `basis_size`, bad options; SolverError when a basis fails.
+DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target,
+                   const std::vector<std::pair<int, int>>& pairs, const DenseMapOptions& options = {});
+
+/// \brief `dense_map` with precomputed bases (each at least `basis_size` eigenfunctions).
+DenseMap dense_map(const TriangleMesh& source, const LaplaceBasis& source_basis, const TriangleMesh& target,
+                   const LaplaceBasis& target_basis, const std::vector<std::pair<int, int>>& pairs,
+                   const DenseMapOptions& options = {});
+
+}  // namespace symcorr

@@ -1,0 +1,70 @@
+// Dense surface maps: Laplace–Beltrami bases and the ZoomOut-refined map of a correspondence.
+#include "bindings.h"
+#include "symcorr/dense/dense_map.h"
+#include "symcorr/dense/laplace_basis.h"
+
+namespace symcorr::python {
+
+namespace {
+
+py::dict surface_map_dict(const SurfaceMap& m) {
+  py::dict d;
+  d["vertex"] = py::array_t<int>(static_cast<py::ssize_t>(m.vertex.size()), m.vertex.data());
+  d["face"] = py::array_t<int>(static_cast<py::ssize_t>(m.face.size()), m.face.data());
+  d["barycentric"] = m.barycentric;
+  return d;
+}
+
+}  // namespace
+
+void bind_dense(py::module_& m) {
+  m.def(
+      "laplace_basis",
+      [](const py::object& V, const py::object& F, int count) {
+        const TriangleMesh mesh = mesh_from_arrays(V, F);
+        LaplaceBasisOptions o;
+        o.count = count;
+        LaplaceBasis b;
+        {
+          py::gil_scoped_release release;
+          b = laplace_basis(mesh, o);
+        }
+        return py::make_tuple(b.eigenvalues, b.eigenvectors, b.mass);
+      },
+      py::arg("vertices"), py::arg("faces"), py::arg("count") = 100,
+      "The `count` lowest eigenpairs of the cotangent Laplace-Beltrami operator on the unit-area copy of the "
+      "mesh: returns (eigenvalues ascending, #V x count M-orthonormal eigenvectors, #V lumped vertex areas).");
+  m.def(
+      "dense_map",
+      [](const py::object& VS, const py::object& FS, const py::object& VT, const py::object& FT,
+         const std::vector<std::pair<int, int>>& pairs, int basis_size, int start_size, int step, int samples) {
+        const TriangleMesh source = mesh_from_arrays(VS, FS);
+        const TriangleMesh target = mesh_from_arrays(VT, FT);
+        DenseMapOptions o;
+        o.basis_size = basis_size;
+        o.start_size = start_size;
+        o.step = step;
+        o.samples = samples;
+        DenseMap map;
+        {
+          py::gil_scoped_release release;
+          map = dense_map(source, target, pairs, o);
+        }
+        py::dict d;
+        d["to_target"] = surface_map_dict(map.to_target);
+        d["to_source"] = surface_map_dict(map.to_source);
+        d["functional_map"] = map.functional_map;
+        py::dict t;
+        for (const auto& [name, ms] : map.timings.entries) t[py::str(name)] = ms;
+        d["timings_ms"] = t;
+        return d;
+      },
+      py::arg("source_vertices"), py::arg("source_faces"), py::arg("target_vertices"), py::arg("target_faces"),
+      py::arg("pairs"), py::arg("basis_size") = 100, py::arg("start_size") = 20, py::arg("step") = 5,
+      py::arg("samples") = 1500,
+      "Dense surface map of a correspondence given as landmark pairs (source vertex, target vertex): the landmark "
+      "map refined by ZoomOut. Returns a dict: to_target / to_source (each: vertex, face, barycentric arrays, one "
+      "row per vertex of the mapped shape), functional_map, timings_ms.");
+}
+
+}  // namespace symcorr::python

@@ -1,0 +1,155 @@
+#include "symcorr/dense/dense_map.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <algorithm>
+
+#include "symcorr/core/exceptions.h"
+#include "symcorr/dense/surface_map.h"
+#include "symcorr/shapes/procedural.h"
+#include "symcorr/transfer/landmark_map.h"
+
+namespace symcorr {
+namespace {
+
+ShapeOptions coarse() {
+  ShapeOptions o;
+  o.voxel_size = 0.035;
+  return o;
+}
+
+/// A surface point of `mesh` as a position.
+Eigen::RowVector3d point_of(const TriangleMesh& mesh, const SurfaceMap& map, int q) {
+  const int f = map.face[q];
+  Eigen::RowVector3d p = Eigen::RowVector3d::Zero();
+  for (int k = 0; k < 3; ++k) p += map.barycentric(q, k) * mesh.V.row(mesh.F(f, k));
+  return p;
+}
+
+std::vector<int> spread(const TriangleMesh& m, int k) {
+  return farthest_point_samples(m, k);
+}
+
+TEST(DenseMap, RefinesTheLandmarkMapAcrossResolutions) {
+  // The same body contoured at two resolutions, the finer one turned in space: the truth for a
+  // vertex of the coarse mesh is its own (turned) position, which lies on the fine surface.
+  const TriangleMesh a = make_humanoid(coarse());
+  ShapeOptions fine = coarse();
+  fine.voxel_size = 0.025;
+  TriangleMesh b = make_humanoid(fine);
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1.0, 0.5).normalized()).toRotationMatrix();
+  for (int v = 0; v < b.n_vertices(); ++v) b.V.row(v) = (R * b.V.row(v).transpose()).transpose();
+  std::vector<std::pair<int, int>> pairs;
+  for (int v : spread(a, 6)) {
+    Eigen::Index w = 0;
+    (b.V.rowwise() - (R * a.V.row(v).transpose()).transpose()).rowwise().squaredNorm().minCoeff(&w);
+    pairs.push_back({v, static_cast<int>(w)});
+  }
+  DenseMapOptions o;
+  o.basis_size = 60;
+  o.samples = 800;
+  const DenseMap map = dense_map(a, b, pairs, o);
+  ASSERT_EQ(static_cast<int>(map.to_target.face.size()), a.n_vertices());
+  ASSERT_EQ(static_cast<int>(map.to_source.face.size()), b.n_vertices());
+  const LandmarkMaps coarse_map = landmark_vertex_maps(a, b, pairs);
+  double refined = 0.0, landmark = 0.0;
+  int close = 0;
+  for (int v = 0; v < a.n_vertices(); ++v) {
+    const Eigen::RowVector3d truth = (R * a.V.row(v).transpose()).transpose();
+    const double e = (point_of(b, map.to_target, v) - truth).norm();
+    refined += e;
+    landmark += (b.V.row(coarse_map.to_target.source_vertex[v]) - truth).norm();
+    close += e < 0.05;  // body height 1.8
+    EXPECT_NEAR(map.to_target.barycentric.row(v).sum(), 1.0, 1e-9);
+    EXPECT_GE(map.to_target.barycentric.row(v).minCoeff(), 0.0);
+  }
+  refined /= a.n_vertices();
+  landmark /= a.n_vertices();
+  EXPECT_GT(close, 0.95 * a.n_vertices());
+  EXPECT_LT(refined, 0.7 * landmark) << "landmark map " << landmark;
+  EXPECT_LT(refined, 0.015);
+}
+
+TEST(DenseMap, KeepsTheMirrorSideOfItsLandmarks) {
+  // Landmarks paired with their mirror images (x -> -x): the refined map must stay mirrored,
+  // never trade the side the correspondence decided for the (equally good) unmirrored map.
+  const TriangleMesh m = make_humanoid(coarse());
+  auto mirror_of = [&](int v) {
+    Eigen::RowVector3d p = m.V.row(v);
+    p.x() = -p.x();
+    Eigen::Index best = 0;
+    (m.V.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
+    return static_cast<int>(best);
+  };
+  std::vector<std::pair<int, int>> pairs;
+  for (int v : spread(m, 8)) pairs.push_back({v, mirror_of(v)});
+  DenseMapOptions o;
+  o.basis_size = 60;
+  o.samples = 800;
+  const DenseMap map = dense_map(m, m, pairs, o);
+  int wrong_side = 0, off_midplane = 0;
+  for (int v = 0; v < m.n_vertices(); ++v) {
+    const double x = m.V(v, 0), xs = point_of(m, map.to_target, v).x();
+    if (std::abs(x) > 0.08) {
+      ++off_midplane;
+      wrong_side += (x > 0) == (xs > 0);
+    }
+  }
+  ASSERT_GT(off_midplane, 100);
+  EXPECT_LT(wrong_side, 0.02 * off_midplane);
+}
+
+TEST(DenseMap, BadInput) {
+  const TriangleMesh m = make_humanoid(coarse());
+  EXPECT_THROW(dense_map(m, m, {{0, 0}, {1, 1}}), InvalidInputError);
+  DenseMapOptions o;
+  o.basis_size = m.n_vertices();
+  EXPECT_THROW(dense_map(m, m, {{0, 0}, {10, 10}, {20, 20}}, o), InvalidInputError);
+  o = DenseMapOptions{};
+  o.start_size = o.basis_size + 1;
+  EXPECT_THROW(dense_map(m, m, {{0, 0}, {10, 10}, {20, 20}}, o), InvalidInputError);
+  o = DenseMapOptions{};
+  o.samples = 3;
+  EXPECT_THROW(dense_map(m, m, {{0, 0}, {10, 10}, {20, 20}}, o), InvalidInputError);
+}
+
+TEST(SurfaceMap, ProjectionRecoversPointsInsideFaces) {
+  // With the vertex positions as the embedding, a point inside a face projects onto that face
+  // with its own barycentric weights, from any start vertex on the same body part.
+  const TriangleMesh m = make_humanoid(coarse());
+  const int nq = 50;
+  Eigen::MatrixXd query(nq, 3);
+  std::vector<int> faces(nq), start(nq);
+  const Eigen::Vector3d w(0.2, 0.3, 0.5);
+  for (int q = 0; q < nq; ++q) {
+    faces[q] = (q * 97) % m.n_faces();
+    query.row(q).setZero();
+    for (int k = 0; k < 3; ++k) query.row(q) += w[k] * m.V.row(m.F(faces[q], k));
+    start[q] = m.F(faces[q], 0);
+  }
+  const Eigen::MatrixXd embedding = m.V;
+  const SurfaceMap map = project_to_surface(m, embedding, query, start);
+  for (int q = 0; q < nq; ++q) {
+    EXPECT_LT((point_of(m, map, q) - query.row(q)).norm(), 1e-9) << q;
+  }
+}
+
+TEST(SurfaceMap, FarthestPointSamplesDoNotDependOnPlacement) {
+  const TriangleMesh m = make_humanoid(coarse());
+  TriangleMesh moved = m;
+  const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
+  for (int v = 0; v < m.n_vertices(); ++v) moved.V.row(v) = (3.0 * R * m.V.row(v).transpose()).transpose() + Eigen::RowVector3d(5, -2, 1);
+  const std::vector<int> a = farthest_point_samples(m, 40), b = farthest_point_samples(moved, 40);
+  ASSERT_EQ(a.size(), 40u);
+  EXPECT_EQ(a, b);
+  std::vector<int> sorted = a;
+  std::sort(sorted.begin(), sorted.end());
+  EXPECT_EQ(std::unique(sorted.begin(), sorted.end()), sorted.end());
+  // Each vertex's nearest sample is a sample of its own (a sample is nearest itself).
+  const std::vector<int> owner = nearest_sample(m, a);
+  for (size_t s = 0; s < a.size(); ++s) EXPECT_EQ(owner[a[s]], static_cast<int>(s));
+}
+
+}  // namespace
+}  // namespace symcorr
