@@ -9,6 +9,7 @@
 #include "symcorr/io/match_json.h"
 #include "symcorr/io/read_mesh.h"
 #include "symcorr/io/skeleton_json.h"
+#include "symcorr/pipeline/dense_result.h"
 #include "symcorr/pipeline/match.h"
 
 namespace symcorr::cli {
@@ -34,6 +35,8 @@ const char* kHelp =
     "      --disable TEST[,TEST]    switch off pruning tests: kind centricity trunk_distance path_length\n"
     "                               path_radius topology symmetry spatial orientation bound icd_bound\n"
     "      --max-tree-nodes N       search node budget (default 300000)\n"
+    "      --dense                  also write the dense surface map: \"vertex_map\", one target point\n"
+    "                               [face, b0, b1, b2] per source vertex (docs/match_format.md)\n"
     "      --explain                per-stage counts and timings on stdout\n"
     "      --check-pairs S:T[,S:T]  walk the search tree along this correspondence (feature ids) and\n"
     "                               print, in search order, the first pruning test rejecting each pair\n"
@@ -47,7 +50,7 @@ int cmd_match(int argc, char** argv) {
     Args args(argc, argv, 2,
               joined({"-o", "--output", "--source-skeleton", "--target-skeleton", "--check-pairs", "--cache"},
                      match_option_values()),
-              joined({"-h", "--help", "--explain", "-v", "--verbose"}, match_option_flags()));
+              joined({"-h", "--help", "--explain", "--dense", "-v", "--verbose"}, match_option_flags()));
     if (args.has("-h") || args.has("--help")) {
       std::cout << kHelp;
       return kOk;
@@ -95,7 +98,18 @@ int cmd_match(int argc, char** argv) {
     MatchResult r = match_prepared(P, Q, opt);
     all.merge(r.timings);
     r.timings = all;
-    write_match_json(out, match_to_json(P, Q, r, src, tgt, mode_name));
+    std::unique_ptr<DenseMap> dense;
+    std::string dense_unavailable;
+    if (args.has("--dense")) {
+      if (match_landmarks(P, Q, r).size() < 3) {
+        dense_unavailable = "no dense map: it needs at least three matched features with distinct surface vertices";
+      } else {
+        if (verbose) std::cerr << "[symcorr] dense map...\n";
+        dense = std::make_unique<DenseMap>(dense_map_of_match(P, Q, r));
+        r.timings.merge(dense->timings, "dense_");
+      }
+    }
+    write_match_json(out, match_to_json(P, Q, r, src, tgt, mode_name, 1, dense.get(), dense_unavailable));
     std::cout << src << " -> " << tgt << ": " << r.matches.size() << " matches (" << mode_name << ") -> " << out
               << (r.reason.empty() ? "" : "  [" + r.reason + "]") << "\n";
     if (args.has("--explain")) {

@@ -17,72 +17,73 @@ void validate_options(const DenseMapOptions& o) {
   if (o.samples < 10) throw InvalidInputError("dense map: samples must be at least 10, got " + std::to_string(o.samples));
 }
 
-namespace {
-
-LaplaceBasis basis_of(const TriangleMesh& mesh, int size, const char* which) {
-  if (mesh.n_vertices() <= size)
-    throw InvalidInputError(std::string("dense map: the ") + which + " mesh has " + std::to_string(mesh.n_vertices()) +
-                            " vertices, fewer than basis_size + 1 = " + std::to_string(size + 1));
-  LaplaceBasisOptions o;
-  o.count = size;
-  return laplace_basis(mesh, o);
-}
-
-}  // namespace
-
 DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target, const std::vector<std::pair<int, int>>& pairs,
                    const DenseMapOptions& options) {
   validate_options(options);
   StageTimings timings;
-  ScopedStageTimer timer(timings, "bases");
-  const LaplaceBasis bs = basis_of(source, options.basis_size, "source");
-  const LaplaceBasis bt = basis_of(target, options.basis_size, "target");
+  ScopedStageTimer timer(timings, "shapes");
+  DenseShapeOptions so;
+  so.basis_size = options.basis_size;
+  so.proxy_vertices = options.proxy_vertices;
+  const DenseShape s = prepare_dense_shape(source, so);
+  const DenseShape t = prepare_dense_shape(target, so);
   timer.stop();
-  DenseMap out = dense_map(source, bs, target, bt, pairs, options);
+  DenseMap out = dense_map(source, s, target, t, pairs, options);
   timings.merge(out.timings);
   out.timings = std::move(timings);
   return out;
 }
 
-DenseMap dense_map(const TriangleMesh& source, const LaplaceBasis& bs, const TriangleMesh& target, const LaplaceBasis& bt,
+DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const TriangleMesh& target, const DenseShape& t,
                    const std::vector<std::pair<int, int>>& pairs, const DenseMapOptions& options) {
   validate_options(options);
   const int K = options.basis_size;
-  if (bs.count() < K || bt.count() < K)
+  if (s.basis.count() < K || t.basis.count() < K)
     throw InvalidInputError("dense map: a basis has fewer than basis_size = " + std::to_string(K) + " eigenfunctions");
-  if (bs.eigenvectors.rows() != source.n_vertices() || bt.eigenvectors.rows() != target.n_vertices())
-    throw InvalidInputError("dense map: a basis does not belong to its mesh (row count differs)");
+  if (static_cast<int>(s.proxy_vertex.size()) != source.n_vertices() ||
+      static_cast<int>(t.proxy_vertex.size()) != target.n_vertices())
+    throw InvalidInputError("dense map: a prepared shape does not belong to its mesh (vertex count differs)");
+  for (const auto& [a, b] : pairs)
+    if (a < 0 || a >= source.n_vertices() || b < 0 || b >= target.n_vertices())
+      throw InvalidInputError("dense map: landmark pair (" + std::to_string(a) + ", " + std::to_string(b) + ") is out of range");
   DenseMap out;
+  // 1. The landmark map between the proxies: the correspondence's decisions at low resolution.
   ScopedStageTimer landmark_timer(out.timings, "landmark_map");
-  const LandmarkMaps initial = landmark_vertex_maps(source, target, pairs);
+  std::vector<std::pair<int, int>> proxy_pairs;
+  for (const auto& [a, b] : pairs)
+    if (s.proxy_vertex[a] >= 0 && t.proxy_vertex[b] >= 0) proxy_pairs.push_back({s.proxy_vertex[a], t.proxy_vertex[b]});
+  const LandmarkMaps initial = landmark_vertex_maps(s.proxy, t.proxy, proxy_pairs);
   landmark_timer.stop();
 
-  ScopedStageTimer sample_timer(out.timings, "samples");
-  const std::vector<int> ss = farthest_point_samples(source, options.samples);
-  const std::vector<int> ts = farthest_point_samples(target, options.samples);
+  // 2. ZoomOut on samples of the proxies.
+  ScopedStageTimer zoomout_timer(out.timings, "zoomout");
+  const std::vector<int> ss = farthest_point_samples(s.proxy, options.samples);
+  const std::vector<int> ts = farthest_point_samples(t.proxy, options.samples);
   std::vector<int> init(ts.size());
   for (size_t i = 0; i < ts.size(); ++i) init[i] = initial.to_source.source_vertex[ts[i]];
-  sample_timer.stop();
-
-  ScopedStageTimer zoomout_timer(out.timings, "zoomout");
   ZoomOutOptions zo;
   zo.start_size = options.start_size;
   zo.final_size = K;
   zo.step = options.step;
-  const ZoomOutResult z = zoomout(bs, ss, bt, ts, init, zo);
+  const ZoomOutResult z = zoomout(s.basis, ss, t.basis, ts, init, zo);
   out.functional_map = z.functional_map;
   zoomout_timer.stop();
 
+  // 3. Every full vertex onto the other full surface: source vertices through Cᵀ, target
+  // vertices as they are; each search starts at the image of the vertex's nearest sample.
   ScopedStageTimer projection_timer(out.timings, "projection");
-  // The final embedding: source vertices through Cᵀ, target vertices as they are.
-  const Eigen::MatrixXd Es = bs.eigenvectors.leftCols(K) * z.functional_map.transpose();
-  const Eigen::MatrixXd Et = bt.eigenvectors.leftCols(K);
-  const std::vector<int> near_s = nearest_sample(source, ss), near_t = nearest_sample(target, ts);
+  const Eigen::MatrixXd Es = s.mesh_basis.leftCols(K) * z.functional_map.transpose();
+  const Eigen::MatrixXd Et = t.mesh_basis.leftCols(K);
+  const std::vector<int> near_s = nearest_sample(s.proxy, ss), near_t = nearest_sample(t.proxy, ts);
   std::vector<int> start_t(static_cast<size_t>(source.n_vertices()), -1), start_s(static_cast<size_t>(target.n_vertices()), -1);
-  for (size_t v = 0; v < start_t.size(); ++v)
-    if (near_s[v] >= 0) start_t[v] = ts[static_cast<size_t>(z.to_target[static_cast<size_t>(near_s[v])])];
-  for (size_t v = 0; v < start_s.size(); ++v)
-    if (near_t[v] >= 0) start_s[v] = ss[static_cast<size_t>(z.to_source[static_cast<size_t>(near_t[v])])];
+  for (int v = 0; v < source.n_vertices(); ++v) {
+    const int p = s.proxy_vertex[v];
+    if (p >= 0 && near_s[p] >= 0) start_t[v] = t.mesh_vertex[ts[z.to_target[near_s[p]]]];
+  }
+  for (int v = 0; v < target.n_vertices(); ++v) {
+    const int p = t.proxy_vertex[v];
+    if (p >= 0 && near_t[p] >= 0) start_s[v] = s.mesh_vertex[ss[z.to_source[near_t[p]]]];
+  }
   out.to_target = project_to_surface(target, Et, Es, start_t);
   out.to_source = project_to_surface(source, Es, Et, start_s);
   projection_timer.stop();

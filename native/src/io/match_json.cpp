@@ -61,7 +61,8 @@ json shape_json(const PreparedShape& S, const std::string& mesh) {
 }  // namespace
 
 std::string match_to_json(const PreparedShape& P, const PreparedShape& Q, const MatchResult& r,
-                          const std::string& sm, const std::string& tm, const std::string& mode, int indent) {
+                          const std::string& sm, const std::string& tm, const std::string& mode, int indent,
+                          const DenseMap* dense, const std::string& dense_unavailable) {
   json j;
   j["format"] = "symcorr.match/1";
   j["mode"] = mode;
@@ -85,6 +86,25 @@ std::string match_to_json(const PreparedShape& P, const PreparedShape& Q, const 
   json t = json::object();
   for (const auto& e : r.timings.entries) t[e.first] = e.second;
   j["timings_ms"] = t;
+  if (dense) {
+    json vm = json::array();
+    const SurfaceMap& m = dense->to_target;
+    for (size_t v = 0; v < m.face.size(); ++v) {
+      if (m.face[v] < 0) {
+        vm.push_back(nullptr);
+        continue;
+      }
+      const auto i = static_cast<Eigen::Index>(v);
+      vm.push_back({m.face[v], m.barycentric(i, 0), m.barycentric(i, 1), m.barycentric(i, 2)});
+    }
+    j["vertex_map"] = std::move(vm);
+    json t = json::object();
+    for (const auto& [name, ms] : dense->timings.entries) t[name] = ms;
+    j["dense_timings_ms"] = std::move(t);
+  } else if (!dense_unavailable.empty()) {
+    j["vertex_map"] = nullptr;
+    j["messages"].push_back(dense_unavailable);
+  }
   return j.dump(indent);
 }
 

@@ -9,7 +9,9 @@
 ///    decisions (which limb is which, left and right) but is coarse.
 /// 2. ZoomOut (zoomout.h) turns it into a functional map in the Laplace–Beltrami bases
 ///    (laplace_basis.h) of both shapes, `basis_size` eigenfunctions, on farthest-point samples.
-/// 3. Every vertex of each shape is projected onto the other surface through the final
+///    Steps 1 and 2 run on each shape's proxy (dense_shape.h: the mesh, or its decimated copy
+///    above `proxy_vertices` vertices).
+/// 3. Every vertex of each full mesh is projected onto the other full surface through the final
 ///    embedding (surface_map.h), starting from the image of its nearest sample.
 #include <utility>
 #include <vector>
@@ -18,6 +20,7 @@
 
 #include "symcorr/core/mesh.h"
 #include "symcorr/core/timer.h"
+#include "symcorr/dense/dense_shape.h"
 #include "symcorr/dense/laplace_basis.h"
 #include "symcorr/dense/surface_map.h"
 #include "symcorr/dense/zoomout.h"
@@ -30,6 +33,7 @@ struct DenseMapOptions {
   int start_size = 20;   ///< ZoomOut's first size; 1 ≤ start_size ≤ basis_size
   int step = 5;          ///< ZoomOut's size increment; ≥ 1
   int samples = 1500;    ///< farthest-point samples per shape for the ZoomOut rounds; ≥ 10
+  int proxy_vertices = 10000;  ///< proxy size of `prepare_dense_shape` (overload without prepared shapes)
 };
 
 /// The dense map in both directions and what it was made from.
@@ -44,15 +48,16 @@ struct DenseMap {
 void validate_options(const DenseMapOptions& options);
 
 /// \brief The dense map of a correspondence given as landmark pairs (source vertex, target vertex).
-/// Computes both shapes' bases; use the overload below to reuse bases across pairs.
+/// Prepares both shapes (`prepare_dense_shape`); use the overload below to reuse them across pairs.
 /// \throw InvalidInputError for fewer than three distinct pairs, vertices out of range, meshes
 ///        with fewer vertices than `basis_size`, bad options; SolverError when a basis fails.
 DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target,
                    const std::vector<std::pair<int, int>>& pairs, const DenseMapOptions& options = {});
 
-/// \brief `dense_map` with precomputed bases (each at least `basis_size` eigenfunctions).
-DenseMap dense_map(const TriangleMesh& source, const LaplaceBasis& source_basis, const TriangleMesh& target,
-                   const LaplaceBasis& target_basis, const std::vector<std::pair<int, int>>& pairs,
+/// \brief `dense_map` with prepared shapes (`prepare_dense_shape` of each mesh, bases of at
+/// least `basis_size` eigenfunctions), reusable across pairs.
+DenseMap dense_map(const TriangleMesh& source, const DenseShape& source_shape, const TriangleMesh& target,
+                   const DenseShape& target_shape, const std::vector<std::pair<int, int>>& pairs,
                    const DenseMapOptions& options = {});
 
 }  // namespace symcorr
