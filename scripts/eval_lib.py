@@ -671,7 +671,7 @@ def two_humans(V, F, L):
 
 # --------------------------------------------------------------------------- dense map
 
-def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU):
+def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU, dense_options=None):
     """The dense maps of a result scored like the Princeton protocol on ``rows`` ground-truth
     points spread evenly over the ground truth (every (n/rows)-th vertex of an ``index`` pair,
     every (k/rows)-th row of a ``dense`` pair): the landmark map (``symcorr.landmark_maps`` from
@@ -689,7 +689,7 @@ def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU):
     _, to_target = symcorr.landmark_maps(S.V, FS, T.V, FT, pairs)
     to_target = np.asarray(to_target, dtype=np.int64)
     t0 = time.perf_counter()
-    refined = symcorr.dense_map(S.V, FS, T.V, FT, pairs)
+    refined = symcorr.dense_map(S.V, FS, T.V, FT, pairs, **(dense_options or {}))
     refined_s = time.perf_counter() - t0
     if gt.form == "index":
         src = np.unique(np.linspace(0, S.n - 1, rows).astype(np.int64))

@@ -168,6 +168,7 @@ def audit_runner(ap, argv, prefix):
     except ValueError:
         ap.error("--tolerances wants NAME=NUMBER,...")
     args.disable, args.no_orientation, args.prepare_options, args.perturb = [], False, {}, 1
+    args.dense_options = {}
     if args.skeleton_cache:
         args.skeleton_cache = os.path.abspath(args.skeleton_cache)
         os.makedirs(args.skeleton_cache, exist_ok=True)
@@ -512,7 +513,8 @@ class Runner:
                             rho=self.args.rho, tau=self.args.tau)
             row.update(ev)
             if gt.form in ("index", "dense") and not job.composite and not self.args.no_dense_map:
-                row["dense_map"] = E.dense_map_accuracy(symcorr, gt, res, S, T, tau=self.args.tau)
+                row["dense_map"] = E.dense_map_accuracy(symcorr, gt, res, S, T, tau=self.args.tau,
+                                                         dense_options=self.args.dense_options)
             row["source_features"] = src["feature_nodes"]
             row["target_features"] = tgt["feature_nodes"]
             row["symmetry_pairs"] = [src.get("symmetry_pairs"), tgt.get("symmetry_pairs")]
@@ -1037,6 +1039,9 @@ def main(argv=None):
                          "path_radius, rotation_distortion, ...)")
     ap.add_argument("--prepare-options", default="", metavar="NAME=X,...",
                     help="preparation options passed to symcorr.prepare (canonical_samples, trunk_min_pairs, ...)")
+    ap.add_argument("--dense-options", default="", metavar="NAME=X,...",
+                    help="options of symcorr.dense_map for the refined map (basis_size, samples, proxy_vertices, "
+                         "anchor_share, ...)")
     ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
     ap.add_argument("--no-dense-map", action="store_true",
                     help="do not score the dense map of same-class pairs (index / dense ground truth)")
@@ -1055,8 +1060,10 @@ def main(argv=None):
         args.tolerances = {k: float(v) for k, v in (t.split("=", 1) for t in args.tolerances.split(",") if t)}
         args.prepare_options = {k: float(v) for k, v in
                                 (t.split("=", 1) for t in args.prepare_options.split(",") if t)}
+        args.dense_options = {k: (float(v) if k == "anchor_share" else int(v)) for k, v in
+                              (t.split("=", 1) for t in args.dense_options.split(",") if t)}
     except ValueError:
-        ap.error("--tolerances / --prepare-options want NAME=NUMBER,...")
+        ap.error("--tolerances / --prepare-options / --dense-options want NAME=NUMBER,...")
     modes = [m for m in args.modes.split(",") if m]
     args.halves = [h for h in args.halves.split(",") if h]
     if any(h not in HALVES + ("mixed",) for h in args.halves):

@@ -38,7 +38,7 @@ void bind_dense(py::module_& m) {
       "dense_map",
       [](const py::object& VS, const py::object& FS, const py::object& VT, const py::object& FT,
          const std::vector<std::pair<int, int>>& pairs, int basis_size, int start_size, int step, int samples,
-         int proxy_vertices) {
+         int proxy_vertices, double anchor_share) {
         const TriangleMesh source = mesh_from_arrays(VS, FS);
         const TriangleMesh target = mesh_from_arrays(VT, FT);
         DenseMapOptions o;
@@ -47,6 +47,7 @@ void bind_dense(py::module_& m) {
         o.step = step;
         o.samples = samples;
         o.proxy_vertices = proxy_vertices;
+        o.anchor_share = anchor_share;
         DenseMap map;
         {
           py::gil_scoped_release release;
@@ -63,7 +64,7 @@ void bind_dense(py::module_& m) {
       },
       py::arg("source_vertices"), py::arg("source_faces"), py::arg("target_vertices"), py::arg("target_faces"),
       py::arg("pairs"), py::arg("basis_size") = 100, py::arg("start_size") = 20, py::arg("step") = 5,
-      py::arg("samples") = 1500, py::arg("proxy_vertices") = 10000,
+      py::arg("samples") = 1500, py::arg("proxy_vertices") = 10000, py::arg("anchor_share") = 0.25,
       "Dense surface map of a correspondence given as landmark pairs (source vertex, target vertex): the landmark "
       "map refined by ZoomOut on proxies of at most about proxy_vertices vertices. Returns a dict: to_target / to_source (each: vertex, face, barycentric arrays, one "
       "row per vertex of the mapped shape), functional_map, timings_ms.");

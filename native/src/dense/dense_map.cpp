@@ -1,5 +1,6 @@
 #include "symcorr/dense/dense_map.h"
 
+#include <cmath>
 #include <string>
 #include <utility>
 
@@ -14,6 +15,8 @@ void validate_options(const DenseMapOptions& o) {
   if (o.start_size < 1 || o.start_size > o.basis_size)
     throw InvalidInputError("dense map: start_size must be in [1, basis_size], got " + std::to_string(o.start_size));
   if (o.step < 1) throw InvalidInputError("dense map: step must be at least 1, got " + std::to_string(o.step));
+  if (!(o.anchor_share >= 0.0) || !std::isfinite(o.anchor_share))
+    throw InvalidInputError("dense map: anchor_share must be a finite number >= 0");
   if (o.samples < 10) throw InvalidInputError("dense map: samples must be at least 10, got " + std::to_string(o.samples));
 }
 
@@ -65,7 +68,8 @@ DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const Triang
   zo.start_size = options.start_size;
   zo.final_size = K;
   zo.step = options.step;
-  const ZoomOutResult z = zoomout(s.basis, ss, t.basis, ts, init, zo);
+  zo.anchor_share = options.anchor_share;
+  const ZoomOutResult z = zoomout(s.basis, ss, t.basis, ts, init, zo, proxy_pairs);
   out.functional_map = z.functional_map;
   zoomout_timer.stop();
 

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <string>
 
@@ -49,7 +50,7 @@ Eigen::MatrixXd rows_of(const Eigen::MatrixXd& phi, const std::vector<int>& ids,
 
 ZoomOutResult zoomout(const LaplaceBasis& source, const std::vector<int>& source_samples, const LaplaceBasis& target,
                       const std::vector<int>& target_samples, const std::vector<int>& initial,
-                      const ZoomOutOptions& options) {
+                      const ZoomOutOptions& options, const std::vector<std::pair<int, int>>& anchors) {
   const int K = options.final_size;
   if (options.start_size < 1 || options.step < 1 || K < options.start_size)
     throw InvalidInputError("zoomout: need 1 <= start_size <= final_size and step >= 1");
@@ -63,21 +64,40 @@ ZoomOutResult zoomout(const LaplaceBasis& source, const std::vector<int>& source
   for (int v : initial)
     if (v < 0 || v >= source.eigenvectors.rows()) throw InvalidInputError("zoomout: the initial map is out of range");
 
+  if (!(options.anchor_share >= 0.0) || !std::isfinite(options.anchor_share))
+    throw InvalidInputError("zoomout: anchor_share must be a finite number >= 0");
+  std::vector<int> anchor_s, anchor_t;
+  for (const auto& [a, b] : anchors) {
+    if (a < 0 || a >= source.eigenvectors.rows() || b < 0 || b >= target.eigenvectors.rows())
+      throw InvalidInputError("zoomout: an anchor is out of range");
+    anchor_s.push_back(a);
+    anchor_t.push_back(b);
+  }
+  const Eigen::Index m = static_cast<Eigen::Index>(target_samples.size());
+  const Eigen::Index na = options.anchor_share > 0.0 ? static_cast<Eigen::Index>(anchor_s.size()) : 0;
+  const double anchor_weight = na > 0 ? std::sqrt(options.anchor_share * static_cast<double>(m) / static_cast<double>(na)) : 0.0;
   const Eigen::MatrixXd phi_s = rows_of(source.eigenvectors, source_samples, K);  // source samples × K
   const Eigen::MatrixXd phi_t = rows_of(target.eigenvectors, target_samples, K);  // target samples × K
   ZoomOutResult out;
   // images: source vertex ids for the first round, then positions in source_samples.
-  Eigen::MatrixXd image_rows = rows_of(source.eigenvectors, initial, K);
+  // The fit's rows: the target samples, then the weighted anchors (fixed through the rounds).
+  Eigen::MatrixXd fit_t(m + na, K), fit_s(m + na, K);
+  fit_t.topRows(m) = phi_t;
+  fit_s.topRows(m) = rows_of(source.eigenvectors, initial, K);
+  if (na > 0) {
+    fit_t.bottomRows(na) = anchor_weight * rows_of(target.eigenvectors, anchor_t, K);
+    fit_s.bottomRows(na) = anchor_weight * rows_of(source.eigenvectors, anchor_s, K);
+  }
   Eigen::MatrixXd C;
   for (int k = options.start_size;; k = std::min(K, k + options.step)) {
     // Functional map of the current point map: least squares  Φ_t[:, :k] C ≈ Φ_s[T, :k].
     const Eigen::MatrixXd At = phi_t.leftCols(k);
-    C = At.colPivHouseholderQr().solve(image_rows.leftCols(k));  // k × k, C: rows = target coefficients
+    C = fit_t.leftCols(k).colPivHouseholderQr().solve(fit_s.leftCols(k));  // k × k, C: rows = target coefficients
     // Point map of the functional map: target sample i → source sample nearest in Φ_s Cᵀ vs Φ_t.
     const Eigen::MatrixXd embedded = phi_s.leftCols(k) * C.transpose();
     out.to_source = nearest_rows_brute_force(embedded, At);
     for (size_t i = 0; i < out.to_source.size(); ++i)
-      image_rows.row(static_cast<Eigen::Index>(i)) = phi_s.row(out.to_source[i]);
+      fit_s.row(static_cast<Eigen::Index>(i)) = phi_s.row(out.to_source[i]);
     ++out.iterations;
     if (k == K) break;
   }

@@ -33,6 +33,7 @@ struct DenseMapOptions {
   int start_size = 20;   ///< ZoomOut's first size; 1 ≤ start_size ≤ basis_size
   int step = 5;          ///< ZoomOut's size increment; ≥ 1
   int samples = 1500;    ///< farthest-point samples per shape for the ZoomOut rounds; ≥ 10
+  double anchor_share = 0.25; ///< weight of the matched features in ZoomOut's fits (ZoomOutOptions::anchor_share)
   int proxy_vertices = 10000;  ///< proxy size of `prepare_dense_shape` (overload without prepared shapes)
 };
 

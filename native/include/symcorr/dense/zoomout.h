@@ -18,6 +18,7 @@
 /// The refinement has no notion of left and right of its own: it follows the initial map at the
 /// lowest frequencies, so the initial map (from the matched features) carries the sides.
 #include <Eigen/Core>
+#include <utility>
 #include <vector>
 
 #include "symcorr/dense/laplace_basis.h"
@@ -29,6 +30,9 @@ struct ZoomOutOptions {
   int start_size = 20;   ///< k at the first iteration; ≥ 1
   int final_size = 100;  ///< k at the last iteration; ≤ both bases' counts
   int step = 5;          ///< k grows by this much per iteration; ≥ 1
+  /// Weight of all anchors together in each functional-map fit, as a share of all samples' weight;
+  /// 0 = anchors ignored.
+  double anchor_share = 0.25;
 };
 
 /// Result of `zoomout`: the final functional map and the sample-level maps it induces.
@@ -43,9 +47,12 @@ struct ZoomOutResult {
 /// sample) by ZoomOut on the given samples of each surface.
 /// @param source_samples, target_samples  vertex ids of the samples (non-empty, distinct, in range)
 /// \throw InvalidInputError on sizes out of range or ids out of range.
+/// @param anchors  (source vertex, target vertex) pairs known to correspond (the matched features):
+///                 extra rows of every least-squares fit, together weighing `anchor_share` of the
+///                 samples, so the refinement cannot drift away from the correspondence's decisions.
 ZoomOutResult zoomout(const LaplaceBasis& source, const std::vector<int>& source_samples, const LaplaceBasis& target,
                       const std::vector<int>& target_samples, const std::vector<int>& initial,
-                      const ZoomOutOptions& options = {});
+                      const ZoomOutOptions& options = {}, const std::vector<std::pair<int, int>>& anchors = {});
 
 /// \brief For every row of `query`, the index of the nearest row of `data` (Euclidean, brute force
 /// in blocks; ties to the lower index). Both matrices have the same number of columns.
