@@ -92,6 +92,13 @@ ZoomOutResult zoomout(const LaplaceBasis& source, const std::vector<int>& source
   for (int k = options.start_size;; k = std::min(K, k + options.step)) {
     // Functional map of the current point map: least squares  Φ_t[:, :k] C ≈ Φ_s[T, :k].
     const Eigen::MatrixXd At = phi_t.leftCols(k);
+    // The anchors (feature vertices, exact only to a feature's size) weigh on the low
+    // frequencies, where the sides are decided: their weight falls as (start_size / k)².
+    if (na > 0) {
+      const double decay = static_cast<double>(options.start_size) / k;
+      fit_t.bottomRows(na) = (anchor_weight * decay * decay) * rows_of(target.eigenvectors, anchor_t, K);
+      fit_s.bottomRows(na) = (anchor_weight * decay * decay) * rows_of(source.eigenvectors, anchor_s, K);
+    }
     C = fit_t.leftCols(k).colPivHouseholderQr().solve(fit_s.leftCols(k));  // k × k, C: rows = target coefficients
     // Point map of the functional map: target sample i → source sample nearest in Φ_s Cᵀ vs Φ_t.
     const Eigen::MatrixXd embedded = phi_s.leftCols(k) * C.transpose();

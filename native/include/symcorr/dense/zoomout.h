@@ -30,8 +30,8 @@ struct ZoomOutOptions {
   int start_size = 20;   ///< k at the first iteration; ≥ 1
   int final_size = 100;  ///< k at the last iteration; ≤ both bases' counts
   int step = 5;          ///< k grows by this much per iteration; ≥ 1
-  /// Weight of all anchors together in each functional-map fit, as a share of all samples' weight;
-  /// 0 = anchors ignored.
+  /// Weight of all anchors together in the first functional-map fit, as a share of all samples'
+  /// weight, falling as (start_size / k)² in later fits; 0 = anchors ignored.
   double anchor_share = 0.25;
 };
 
@@ -49,7 +49,9 @@ struct ZoomOutResult {
 /// \throw InvalidInputError on sizes out of range or ids out of range.
 /// @param anchors  (source vertex, target vertex) pairs known to correspond (the matched features):
 ///                 extra rows of every least-squares fit, together weighing `anchor_share` of the
-///                 samples, so the refinement cannot drift away from the correspondence's decisions.
+///                 samples at k = start_size and less at higher k (they are exact only to a
+///                 feature's size), so the low frequencies, where the sides are decided, cannot
+///                 drift away from the correspondence's decisions.
 ZoomOutResult zoomout(const LaplaceBasis& source, const std::vector<int>& source_samples, const LaplaceBasis& target,
                       const std::vector<int>& target_samples, const std::vector<int>& initial,
                       const ZoomOutOptions& options = {}, const std::vector<std::pair<int, int>>& anchors = {});
