@@ -1,10 +1,12 @@
 #pragma once
 // Shared test helpers: benchmark-data location, landmark readers, small meshes.
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "symcorr/core/mesh.h"
@@ -56,6 +58,30 @@ inline TriangleMesh mirrored(const TriangleMesh& m, int axis = 0) {
   r.V.col(axis) = -r.V.col(axis);
   r.F.col(1).swap(r.F.col(2));
   return r;
+}
+
+/// The vertex of `m` nearest the mirror image (x → −x) of vertex `v`.
+inline int mirror_vertex(const TriangleMesh& m, int v) {
+  Eigen::RowVector3d p = m.V.row(v);
+  p.x() = -p.x();
+  Eigen::Index best = 0;
+  (m.V.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
+  return static_cast<int>(best);
+}
+
+/// Of the vertices of `m` more than `margin` off the plane x = 0: how many (first) have their image's
+/// x coordinate `image_x(v)` on their own side, and how many were counted (second).
+template <class ImageX>
+std::pair<int, int> same_side_counts(const TriangleMesh& m, ImageX image_x, double margin = 0.08) {
+  int same = 0, counted = 0;
+  for (int v = 0; v < m.n_vertices(); ++v) {
+    const double x = m.V(v, 0);
+    if (std::abs(x) > margin) {
+      ++counted;
+      same += (x > 0) == (image_x(v) > 0);
+    }
+  }
+  return {same, counted};
 }
 
 }  // namespace symcorr::test

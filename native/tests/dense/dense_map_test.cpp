@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 
+#include "helpers.h"
 #include "symcorr/core/exceptions.h"
 #include "symcorr/dense/surface_map.h"
 #include "symcorr/shapes/procedural.h"
@@ -75,27 +76,14 @@ TEST(DenseMap, KeepsTheMirrorSideOfItsLandmarks) {
   // Landmarks paired with their mirror images (x -> -x): the refined map must stay mirrored,
   // never trade the side the correspondence decided for the (equally good) unmirrored map.
   const TriangleMesh m = make_humanoid(coarse());
-  auto mirror_of = [&](int v) {
-    Eigen::RowVector3d p = m.V.row(v);
-    p.x() = -p.x();
-    Eigen::Index best = 0;
-    (m.V.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
-    return static_cast<int>(best);
-  };
   std::vector<std::pair<int, int>> pairs;
-  for (int v : spread(m, 8)) pairs.push_back({v, mirror_of(v)});
+  for (int v : spread(m, 8)) pairs.push_back({v, test::mirror_vertex(m, v)});
   DenseMapOptions o;
   o.basis_size = 60;
   o.samples = 800;
   const DenseMap map = dense_map(m, m, pairs, o);
-  int wrong_side = 0, off_midplane = 0;
-  for (int v = 0; v < m.n_vertices(); ++v) {
-    const double x = m.V(v, 0), xs = point_of(m, map.to_target, v).x();
-    if (std::abs(x) > 0.08) {
-      ++off_midplane;
-      wrong_side += (x > 0) == (xs > 0);
-    }
-  }
+  const auto [wrong_side, off_midplane] =
+      test::same_side_counts(m, [&](int v) { return point_of(m, map.to_target, v).x(); });
   ASSERT_GT(off_midplane, 100);
   EXPECT_LT(wrong_side, 0.02 * off_midplane);
 }

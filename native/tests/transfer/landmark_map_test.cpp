@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "helpers.h"
 #include "symcorr/core/exceptions.h"
 #include "symcorr/shapes/procedural.h"
 
@@ -47,24 +48,11 @@ TEST(LandmarkMap, MirroredLandmarksMapLeftToRight) {
   // Landmarks paired with their mirror images (x -> -x): every vertex must land on the mirror side.
   const TriangleMesh m = make_humanoid(coarse());
   const std::vector<int> lm = spread_vertices(m, 8);
-  auto mirror_of = [&](int v) {
-    Eigen::RowVector3d p = m.V.row(v);
-    p.x() = -p.x();
-    Eigen::Index best = 0;
-    (m.V.rowwise() - p).rowwise().squaredNorm().minCoeff(&best);
-    return static_cast<int>(best);
-  };
   std::vector<std::pair<int, int>> pairs;
-  for (int v : lm) pairs.push_back({mirror_of(v), v});
+  for (int v : lm) pairs.push_back({test::mirror_vertex(m, v), v});
   const LandmarkMap map = landmark_vertex_map(m, m, pairs);
-  int wrong_side = 0, off_midplane = 0;
-  for (Eigen::Index v = 0; v < m.V.rows(); ++v) {
-    const double x = m.V(v, 0), xs = m.V(map.source_vertex[v], 0);
-    if (std::abs(x) > 0.08) {
-      ++off_midplane;
-      wrong_side += (x > 0) == (xs > 0);
-    }
-  }
+  const auto [wrong_side, off_midplane] =
+      test::same_side_counts(m, [&](int v) { return m.V(map.source_vertex[v], 0); });
   ASSERT_GT(off_midplane, 100);
   EXPECT_LT(wrong_side, 0.05 * off_midplane);
 }
