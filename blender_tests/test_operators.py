@@ -524,7 +524,66 @@ def test_transfer_skin_weights_and_attributes(addon):
     assert np.mean(np.isclose(got_head, np.where(W[:, 0] > 0.8, 0.5, 0.0))) > 0.97
     height = np.array([d.value for d in b.data.attributes["height"].data])
     assert np.median(np.abs(height - W[:, 2])) < 0.01
-    assert "2 vertex groups, 1 attributes" in bpy.context.scene.symcorr.last_message
+    assert "2 vertex groups, 1 attributes, 0 UV maps" in bpy.context.scene.symcorr.last_message
+
+
+def test_weights_and_uvs_are_interpolated_across_resolutions(addon):
+    """The same body at two resolutions: a smooth weight and a UV map arrive smooth (interpolated
+    over the source triangles, not copied from a nearest vertex) and close to the known answer."""
+    import bpy
+    from symcorr_blender import mesh_data
+
+    a = add_shape("quadruped", "A", voxel=0.035)
+    b = add_shape("quadruped", "B", voxel=0.027)
+    select([a, b], b)
+    assert op("match_selected")() == {"FINISHED"}
+    VA = np.array([v.co[:] for v in a.data.vertices])
+    VB = np.array([v.co[:] for v in b.data.vertices])
+    lo, hi = VA[:, 2].min(), VA[:, 2].max()
+    g = a.vertex_groups.new(name="height")
+    for i, z in enumerate(VA[:, 2]):
+        g.add([i], float((z - lo) / (hi - lo)), 'REPLACE')
+    uv = a.data.uv_layers.new(name="UVMap")
+    loop_vertex = np.array([lp.vertex_index for lp in a.data.loops])
+    uv.data.foreach_set("uv", VA[loop_vertex][:, [0, 2]].astype(np.float32).ravel())
+    select([a, b], b)
+    assert op("transfer")() == {"FINISHED"}
+    assert "surface map" in bpy.context.scene.symcorr.last_message
+    got = np.zeros(len(VB))
+    gi = b.vertex_groups["height"].index
+    for v in b.data.vertices:
+        for e in v.groups:
+            if e.group == gi:
+                got[v.index] = e.weight
+    truth = np.clip((VB[:, 2] - lo) / (hi - lo), 0.0, 1.0)
+    assert np.median(np.abs(got - truth)) < 0.02
+    assert len(np.unique(np.round(got, 4))) > 0.5 * len(VB)  # smooth, not a few blocks
+    buv = np.empty(len(b.data.loops) * 2, dtype=np.float64)
+    b.data.uv_layers["UVMap"].data.foreach_get("uv", buv)
+    buv = buv.reshape(-1, 2)
+    bl = np.array([lp.vertex_index for lp in b.data.loops])
+    size = np.linalg.norm(VA.max(axis=0) - VA.min(axis=0))
+    assert np.median(np.linalg.norm(buv - VB[bl][:, [0, 2]], axis=1)) < 0.01 * size
+
+
+def test_transfer_falls_back_on_the_landmark_map_and_says_so(addon, monkeypatch):
+    import bpy
+    from symcorr_blender import engine
+
+    a, b = _match_pair(translate=False)
+    g = a.vertex_groups.new(name="all")
+    g.add(list(range(len(a.data.vertices))), 1.0, 'REPLACE')
+    sc = engine.module()
+
+    def broken(*args, **kwargs):
+        raise sc.SolverError("Laplace basis: the eigensolver did not converge")
+
+    monkeypatch.setattr(sc, "dense_map", broken)
+    select([a, b], b)
+    assert op("transfer")() == {"FINISHED"}
+    message = bpy.context.scene.symcorr.last_message
+    assert "landmark map" in message and "did not converge" in message
+    assert all(len(v.groups) == 1 for v in b.data.vertices)
 
 
 def test_transfer_needs_a_match(addon):

@@ -531,16 +531,18 @@ class SYMCORR_OT_transfer(NeedsSelection, GuardedOperator, bpy.types.Operator):
 
     vertex_groups: BoolProperty(name="Vertex groups", default=True, description="Skin weights and other groups")
     attributes: BoolProperty(name="Attributes", default=True, description="Generic per-vertex attributes")
+    uv_maps: BoolProperty(name="UV maps", default=True, description="UV maps, per face corner")
 
     def run(self, context):
         source, target, result = _pair_with_result(context)
-        vmap, residual = transfer.vertex_map(engine.module(), source, target, result)
-        groups = transfer.transfer_vertex_groups(source, target, vmap) if self.vertex_groups else []
-        attrs = transfer.transfer_attributes(source, target, vmap) if self.attributes else []
-        if not groups and not attrs:
-            return f"'{source.name}' has no vertex groups or attributes to transfer"
-        return (f"{source.name} → {target.name}: {len(groups)} vertex groups, {len(attrs)} attributes "
-                f"(landmarks: {len(result['matches'])}, median residual {float(np.median(residual)):.3f})")
+        back, _, how, *_ = transfer.surface_maps(engine.module(), source, target, result)
+        groups = transfer.transfer_vertex_groups(source, target, back) if self.vertex_groups else []
+        attrs = transfer.transfer_attributes(source, target, back) if self.attributes else []
+        uvs = transfer.transfer_uv_maps(source, target, back) if self.uv_maps else []
+        if not groups and not attrs and not uvs:
+            return f"'{source.name}' has no vertex groups, attributes or UV maps to transfer"
+        return (f"{source.name} → {target.name}: {len(groups)} vertex groups, {len(attrs)} attributes, "
+                f"{len(uvs)} UV maps (landmarks: {len(result['matches'])}; {how})")
 
 
 class SYMCORR_OT_transfer_rig(NeedsSelection, GuardedOperator, bpy.types.Operator):

@@ -9,14 +9,15 @@ turns (the Kabsch rotation of the source vertices onto their images; ``branch_po
 that ends at the source's paw therefore ends at the target's hoof, however differently long the
 two legs are. A joint on no matched branch (beyond the last matched feature) is carried by the
 surface around it instead: its ``ring`` (the k nearest source vertices) is mapped to the target by
-the dense landmark map (``symcorr.landmark_maps``, source → target); the target joint is the
+the dense surface map (``transfer.surface_maps``, source → target, nearest vertices); the target joint is the
 mapped ring's centroid plus the joint's offset from its own ring centroid, scaled by the ratio of
 the two rings' spreads (``map_points``). Each bone's roll turns with the body around it: its rest
 z axis is carried by the rotation that best maps the bone's rings onto their images
 (``local_rotation``, Kabsch), so that a bone-local rotation moves the target's limb the way it
 moves the source's, however the target's mesh data is turned. The new armature ``<target>.rig`` is a copy of the source armature
 (bone names, hierarchy, rolls, constraints) with moved joints, placed at the target's
-transform; the target gets the source's vertex groups and an Armature modifier; the source
+transform; the target gets the source's vertex groups (interpolated over the surface map's
+source triangles) and an Armature modifier; the source
 rig's action, if any, goes to the new rig: bone-local rotations carry over as they are, and
 bone translations (root motion) are scaled by the size ratio of the two rigs (``rig_scale``), in
 a copy ``<action>.<target>`` when that ratio is not 1, so the source keeps its own action.
@@ -206,7 +207,8 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     arm = source_armature(source)
     if arm is None:
         raise mesh_data.InputError(f"'{source.name}' has no armature (Armature modifier or armature parent)")
-    backward, forward, VS, FS, VT, FT = transfer.vertex_maps(sc, source, target, result, "a rig transfer")
+    backward_map, forward_map, _, VS, FS, VT, FT = transfer.surface_maps(sc, source, target, result, "a rig transfer")
+    forward = forward_map.vertex  # source vertex → nearest target vertex of its image
 
     # joints in source-local coordinates
     to_source = source.matrix_world.inverted() @ arm.matrix_world
@@ -272,7 +274,7 @@ def transfer_rig(context, sc, source, target, result, weights=True, motion=True)
     copy_pose_settings(arm, rig)
     groups = []
     if weights:
-        groups = transfer.transfer_vertex_groups(source, target, backward)
+        groups = transfer.transfer_vertex_groups(source, target, backward_map)
     mod = next((m for m in target.modifiers if m.type == 'ARMATURE' and m.name == "SymCorr rig"), None)
     if mod is None:
         mod = target.modifiers.new("SymCorr rig", 'ARMATURE')
