@@ -723,3 +723,23 @@ def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU, dense_optio
         out["within_flip"] = float(np.mean(np.minimum(err, es) <= tau))
         out["refined_within_flip"] = float(np.mean(np.minimum(rerr, res) <= tau))
     return out
+
+
+def partial_map_accuracy(symcorr, result, PS, PT, VC, FC, T, figure, dense_options=None):
+    """The dense map of a composite's match restricted to the matched regions
+    (``symcorr.matched_regions``): the share of the figure's vertices (``figure``: bool per
+    composite vertex) that get an image, and of the other vertices (props, the second figure) that
+    get none. None when fewer than three matches."""
+    sv = {f["id"]: int(f["surface_vertex"]) for f in result["source"]["feature_nodes"]}
+    tv = {f["id"]: int(f["surface_vertex"]) for f in result["target"]["feature_nodes"]}
+    pairs = [(sv[m["source"]], tv[m["target"]]) for m in result["matches"]]
+    if len(set(pairs)) < 3:
+        return None
+    rs, rt = symcorr.matched_regions(PS, PT, [(m["source"], m["target"]) for m in result["matches"]])
+    d = symcorr.dense_map(VC, FC.astype(np.int32), T.V, T.F.astype(np.int32), pairs, source_region=rs,
+                          target_region=rt, **(dense_options or {}))
+    mapped = np.asarray(d["to_target"]["face"]) >= 0
+    figure = np.asarray(figure, dtype=bool)
+    return {"figure_mapped": float(np.mean(mapped[figure])), "others_unmapped": float(np.mean(~mapped[~figure])),
+            "figure_region": float(np.mean(np.asarray(rs)[figure])),
+            "others_outside_region": float(np.mean(~np.asarray(rs)[~figure]))}

@@ -512,6 +512,13 @@ class Runner:
             ev = E.evaluate(gt, res["matches"], graded, tgt["feature_nodes"], S, T, human_n=human_n,
                             rho=self.args.rho, tau=self.args.tau)
             row.update(ev)
+            if job.composite and not self.args.no_dense_map:
+                VC, FC, _, _ = self.composites[job.source]
+                figure = np.zeros(len(VC), dtype=bool)
+                first = S.n if row.get("graded_copy") == 2 else 0
+                figure[first:first + S.n] = True
+                row["partial_map"] = E.partial_map_accuracy(symcorr, res, ps["shape"], pt["shape"], VC, FC, T, figure,
+                                                            dense_options=self.args.dense_options)
             if gt.form in ("index", "dense") and not job.composite and not self.args.no_dense_map:
                 row["dense_map"] = E.dense_map_accuracy(symcorr, gt, res, S, T, tau=self.args.tau,
                                                          dense_options=self.args.dense_options)
@@ -579,19 +586,22 @@ def composite_table(rows):
     if not rs:
         return []
     out = ["| composite | target | mode | #matches | on human | evaluable | P strict | P flip | R strict "
-           "| on props | P strict (props = wrong) | prep src s | match ms | note |",
-           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+           "| on props | P strict (props = wrong) | dense: figure mapped | dense: others unmapped "
+           "| prep src s | match ms | note |",
+           "|---|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for r in rs:
         note = []
         if r.get("error"):
             note.append("ERROR " + r["error"][:120])
         if r.get("graded_copy") == 2:
             note.append("graded on the 2nd copy (it holds most matches)")
-        out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+        pm = r.get("partial_map") or {}
+        out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
             mesh_label(r["source"]), mesh_label(r["target"]), r["mode"], fmt(r.get("matches")),
             fmt(r.get("human_part_matches")), fmt(r.get("evaluable")), fmt(r.get("precision_strict")),
             fmt(r.get("precision_flip")), fmt(r.get("recall_strict")), fmt(r.get("prop_matches")),
-            fmt(r.get("precision_strict_with_props")), fmt(r.get("prepare_source_s")),
+            fmt(r.get("precision_strict_with_props")), fmt(pm.get("figure_mapped")), fmt(pm.get("others_unmapped")),
+            fmt(r.get("prepare_source_s")),
             fmt(r.get("match_ms"), 1), "; ".join(note)))
     return out
 

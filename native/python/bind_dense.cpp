@@ -2,6 +2,10 @@
 #include "bindings.h"
 #include "symcorr/dense/dense_map.h"
 #include "symcorr/dense/laplace_basis.h"
+#include "symcorr/pipeline/dense_result.h"
+
+#include <optional>
+#include <string>
 
 namespace symcorr::python {
 
@@ -38,7 +42,8 @@ void bind_dense(py::module_& m) {
       "dense_map",
       [](const py::object& VS, const py::object& FS, const py::object& VT, const py::object& FT,
          const std::vector<std::pair<int, int>>& pairs, int basis_size, int start_size, int step, int samples,
-         int proxy_vertices, double anchor_share) {
+         int proxy_vertices, double anchor_share, const std::optional<std::vector<bool>>& source_region,
+         const std::optional<std::vector<bool>>& target_region) {
         const TriangleMesh source = mesh_from_arrays(VS, FS);
         const TriangleMesh target = mesh_from_arrays(VT, FT);
         DenseMapOptions o;
@@ -51,7 +56,18 @@ void bind_dense(py::module_& m) {
         DenseMap map;
         {
           py::gil_scoped_release release;
-          map = dense_map(source, target, pairs, o);
+          validate_options(o);
+          DenseShapeOptions so;
+          so.basis_size = o.basis_size;
+          so.proxy_vertices = o.proxy_vertices;
+          ScopedStageTimer timer(map.timings, "shapes");
+          const DenseShape s = prepare_dense_shape(source, so), t = prepare_dense_shape(target, so);
+          timer.stop();
+          StageTimings shapes = map.timings;
+          map = dense_map(source, s, target, t, pairs, o, source_region.value_or(std::vector<bool>{}),
+                          target_region.value_or(std::vector<bool>{}));
+          shapes.merge(map.timings);
+          map.timings = std::move(shapes);
         }
         py::dict d;
         d["to_target"] = surface_map_dict(map.to_target);
@@ -65,9 +81,26 @@ void bind_dense(py::module_& m) {
       py::arg("source_vertices"), py::arg("source_faces"), py::arg("target_vertices"), py::arg("target_faces"),
       py::arg("pairs"), py::arg("basis_size") = 100, py::arg("start_size") = 20, py::arg("step") = 5,
       py::arg("samples") = 1500, py::arg("proxy_vertices") = 10000, py::arg("anchor_share") = 0.25,
+      py::arg("source_region") = py::none(), py::arg("target_region") = py::none(),
       "Dense surface map of a correspondence given as landmark pairs (source vertex, target vertex): the landmark "
       "map refined by ZoomOut on proxies of at most about proxy_vertices vertices. Returns a dict: to_target / to_source (each: vertex, face, barycentric arrays, one "
-      "row per vertex of the mapped shape), functional_map, timings_ms.");
+      "row per vertex of the mapped shape; -1 = no image), functional_map, timings_ms. source_region / "
+      "target_region (bool per vertex, e.g. from matched_regions) restrict the map to the parts with a counterpart.");
+  m.def(
+      "matched_regions",
+      [](const PreparedShape& P, const PreparedShape& Q, const std::vector<std::pair<int, int>>& pairs) {
+        MatchResult r;
+        for (const auto& [a, b] : pairs) {
+          if (a < 0 || a >= P.n_features() || b < 0 || b >= Q.n_features())
+            throw InvalidInputError("matched_regions: feature pair (" + std::to_string(a) + ", " + std::to_string(b) +
+                                    ") is out of range");
+          r.matches.push_back({a, b, 1.0});
+        }
+        return py::make_tuple(matched_region(P, r, true), matched_region(Q, r, false));
+      },
+      py::arg("source"), py::arg("target"), py::arg("pairs"),
+      "Vertices with a counterpart in a partial match given as feature-id pairs: those whose skeleton node lies "
+      "in a sub-skeleton holding a matched feature. Returns (source flags, target flags) as lists of bool.");
 }
 
 }  // namespace symcorr::python

@@ -27,6 +27,7 @@ from ._native import (  # noqa: F401
     landmark_maps,
     laplace_basis,
     dense_map,
+    matched_regions,
     make_shape,
     oriented_canonical_form,
     parse_mesh,

@@ -71,3 +71,26 @@ def test_cli_match_dense_writes_a_vertex_map(symcorr, cli, tmp_path):
     err = np.linalg.norm(points(V, F, rows[:, 0].astype(int), rows[:, 1:]) - V, axis=1)
     assert np.mean(err) < 0.01 * np.linalg.norm(V.max(axis=0) - V.min(axis=0))
     assert "projection" in d["dense_timings_ms"]
+
+
+def test_matched_regions_leave_a_prop_unmapped(symcorr):
+    VH, FH = symcorr.make_shape("humanoid", 0.035)
+    VS, FS = symcorr.make_shape("stick", 0.035)
+    VS = np.column_stack([1.0 + VS[:, 1], -0.3 + VS[:, 2], 0.6 + VS[:, 0]])  # beside the body
+    VC = np.vstack([VH, VS])
+    FC = np.vstack([FH, FS + len(VH)]).astype(np.int32)
+    P, Q = symcorr.prepare((VC, FC)), symcorr.prepare((VH, FH))
+    r = symcorr.match(P, Q)
+    pairs = [(int(a), int(b)) for a, b in r["match_pairs"]]
+    assert len(pairs) >= 3
+    rs, rt = symcorr.matched_regions(P, Q, pairs)
+    rs = np.asarray(rs)
+    assert rs[:len(VH)].all() and not rs[len(VH):].any() and np.asarray(rt).all()
+    sv = {f["id"]: f["surface_vertex"] for f in r["source"]["feature_nodes"]}
+    tv = {f["id"]: f["surface_vertex"] for f in r["target"]["feature_nodes"]}
+    d = symcorr.dense_map(VC, FC, VH, FH, [(sv[a], tv[b]) for a, b in pairs], basis_size=60, samples=800,
+                          source_region=rs, target_region=rt)
+    face = d["to_target"]["face"]
+    assert np.all(face[len(VH):] == -1) and np.mean(face[:len(VH)] >= 0) > 0.98
+    with pytest.raises(ValueError, match="out of range"):
+        symcorr.matched_regions(P, Q, [(0, 999)])

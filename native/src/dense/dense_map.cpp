@@ -37,8 +37,31 @@ DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target, const
   return out;
 }
 
+namespace {
+
+/// Proxy-vertex flags of a mesh-vertex region (a proxy vertex stands for its mesh vertex).
+std::vector<bool> proxy_region(const DenseShape& shape, const std::vector<bool>& region) {
+  if (region.empty()) return {};
+  std::vector<bool> out(shape.mesh_vertex.size(), false);
+  for (size_t p = 0; p < out.size(); ++p) out[p] = shape.mesh_vertex[p] >= 0 && region[shape.mesh_vertex[p]];
+  return out;
+}
+
+/// Drop the images of vertices outside `from` and images landing outside `onto`.
+void restrict_map(SurfaceMap& map, const std::vector<bool>& from, const std::vector<bool>& onto) {
+  for (size_t v = 0; v < map.vertex.size(); ++v) {
+    const bool outside = (!from.empty() && !from[v]) || (!onto.empty() && map.vertex[v] >= 0 && !onto[map.vertex[v]]);
+    if (!outside) continue;
+    map.vertex[v] = map.face[v] = -1;
+    map.barycentric.row(static_cast<Eigen::Index>(v)).setZero();
+  }
+}
+
+}  // namespace
+
 DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const TriangleMesh& target, const DenseShape& t,
-                   const std::vector<std::pair<int, int>>& pairs, const DenseMapOptions& options) {
+                   const std::vector<std::pair<int, int>>& pairs, const DenseMapOptions& options,
+                   const std::vector<bool>& source_region, const std::vector<bool>& target_region) {
   validate_options(options);
   const int K = options.basis_size;
   if (s.basis.count() < K || t.basis.count() < K)
@@ -49,6 +72,9 @@ DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const Triang
   for (const auto& [a, b] : pairs)
     if (a < 0 || a >= source.n_vertices() || b < 0 || b >= target.n_vertices())
       throw InvalidInputError("dense map: landmark pair (" + std::to_string(a) + ", " + std::to_string(b) + ") is out of range");
+  if ((!source_region.empty() && static_cast<int>(source_region.size()) != source.n_vertices()) ||
+      (!target_region.empty() && static_cast<int>(target_region.size()) != target.n_vertices()))
+    throw InvalidInputError("dense map: a region needs one flag per vertex of its mesh");
   DenseMap out;
   // 1. The landmark map between the proxies: the correspondence's decisions at low resolution.
   ScopedStageTimer landmark_timer(out.timings, "landmark_map");
@@ -60,8 +86,9 @@ DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const Triang
 
   // 2. ZoomOut on samples of the proxies.
   ScopedStageTimer zoomout_timer(out.timings, "zoomout");
-  const std::vector<int> ss = farthest_point_samples(s.proxy, options.samples);
-  const std::vector<int> ts = farthest_point_samples(t.proxy, options.samples);
+  const std::vector<int> ss = farthest_point_samples(s.proxy, options.samples, proxy_region(s, source_region));
+  const std::vector<int> ts = farthest_point_samples(t.proxy, options.samples, proxy_region(t, target_region));
+  if (ss.empty() || ts.empty()) throw InvalidInputError("dense map: a region holds no vertex of a face");
   std::vector<int> init(ts.size());
   for (size_t i = 0; i < ts.size(); ++i) init[i] = initial.to_source.source_vertex[ts[i]];
   ZoomOutOptions zo;
@@ -90,6 +117,8 @@ DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const Triang
   }
   out.to_target = project_to_surface(target, Et, Es, start_t);
   out.to_source = project_to_surface(source, Es, Et, start_s);
+  restrict_map(out.to_target, source_region, target_region);
+  restrict_map(out.to_source, target_region, source_region);
   projection_timer.stop();
   return out;
 }

@@ -12,11 +12,16 @@
 
 namespace symcorr {
 
-std::vector<int> farthest_point_samples(const TriangleMesh& mesh, int count) {
+std::vector<int> farthest_point_samples(const TriangleMesh& mesh, int count, const std::vector<bool>& allowed) {
   const int nv = mesh.n_vertices();
+  if (!allowed.empty() && static_cast<int>(allowed.size()) != nv)
+    throw InvalidInputError("farthest point samples: the allowed mask needs one entry per vertex");
   std::vector<char> used(static_cast<size_t>(nv), 0);
   for (int f = 0; f < mesh.n_faces(); ++f)
-    for (int k = 0; k < 3; ++k) used[static_cast<size_t>(mesh.F(f, k))] = 1;
+    for (int k = 0; k < 3; ++k) {
+      const int v = mesh.F(f, k);
+      if (allowed.empty() || allowed[v]) used[static_cast<size_t>(v)] = 1;
+    }
   Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
   int n_used = 0;
   for (int v = 0; v < nv; ++v)

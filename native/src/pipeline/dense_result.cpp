@@ -17,13 +17,44 @@ std::vector<std::pair<int, int>> match_landmarks(const PreparedShape& P, const P
   return pairs;
 }
 
+std::vector<bool> matched_region(const PreparedShape& S, const MatchResult& r, bool source_side) {
+  const std::vector<int>& node_part = S.structure.part;
+  std::set<int> parts;
+  for (const FeatureMatch& m : r.matches) {
+    const int node = S.features.at(source_side ? m.source : m.target).node;
+    if (node >= 0 && node < static_cast<int>(node_part.size())) parts.insert(node_part[node]);
+  }
+  const int nv = S.mesh.n_vertices();
+  std::vector<bool> region(static_cast<size_t>(nv), node_part.empty());  // no diagnosis: everything
+  if (node_part.empty()) return region;
+  const std::vector<int>& vertex_node = S.skeleton.vertex_node;
+  for (int v = 0; v < nv && v < static_cast<int>(vertex_node.size()); ++v) {
+    const int node = vertex_node[v];
+    region[v] = node >= 0 && node < static_cast<int>(node_part.size()) && parts.count(node_part[node]) > 0;
+  }
+  return region;
+}
+
 DenseMap dense_map_of_match(const PreparedShape& P, const PreparedShape& Q, const MatchResult& r,
                             const DenseMapOptions& options) {
   const std::vector<std::pair<int, int>> pairs = match_landmarks(P, Q, r);
   if (pairs.size() < 3)
     throw InvalidInputError("a dense map needs at least three matched features with distinct surface vertices (the match has " +
                             std::to_string(pairs.size()) + ")");
-  return dense_map(P.mesh, Q.mesh, pairs, options);
+  validate_options(options);
+  DenseMap out;
+  StageTimings timings;
+  ScopedStageTimer timer(timings, "shapes");
+  DenseShapeOptions so;
+  so.basis_size = options.basis_size;
+  so.proxy_vertices = options.proxy_vertices;
+  const DenseShape s = prepare_dense_shape(P.mesh, so);
+  const DenseShape t = prepare_dense_shape(Q.mesh, so);
+  timer.stop();
+  out = dense_map(P.mesh, s, Q.mesh, t, pairs, options, matched_region(P, r, true), matched_region(Q, r, false));
+  timings.merge(out.timings);
+  out.timings = std::move(timings);
+  return out;
 }
 
 }  // namespace symcorr

@@ -49,7 +49,8 @@ struct DenseMap {
 void validate_options(const DenseMapOptions& options);
 
 /// \brief The dense map of a correspondence given as landmark pairs (source vertex, target vertex).
-/// Prepares both shapes (`prepare_dense_shape`); use the overload below to reuse them across pairs.
+/// Prepares both shapes (`prepare_dense_shape`); use the overload below to reuse them across pairs
+/// or to restrict the map to regions.
 /// \throw InvalidInputError for fewer than three distinct pairs, vertices out of range, meshes
 ///        with fewer vertices than `basis_size`, bad options; SolverError when a basis fails.
 DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target,
@@ -57,8 +58,14 @@ DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target,
 
 /// \brief `dense_map` with prepared shapes (`prepare_dense_shape` of each mesh, bases of at
 /// least `basis_size` eigenfunctions), reusable across pairs.
+///
+/// `source_region` / `target_region` (#V flags, empty = every vertex) restrict the map to the
+/// parts of each surface that have a counterpart (for a partial match): ZoomOut samples only
+/// them, a vertex outside its region gets no image (-1), and neither does a vertex whose image
+/// falls outside the other shape's region.
 DenseMap dense_map(const TriangleMesh& source, const DenseShape& source_shape, const TriangleMesh& target,
                    const DenseShape& target_shape, const std::vector<std::pair<int, int>>& pairs,
-                   const DenseMapOptions& options = {});
+                   const DenseMapOptions& options = {}, const std::vector<bool>& source_region = {},
+                   const std::vector<bool>& target_region = {});
 
 }  // namespace symcorr

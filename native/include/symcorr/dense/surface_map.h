@@ -20,8 +20,9 @@ struct SurfaceMap {
 /// \brief Farthest-point samples of the mesh's vertices (Euclidean), `count` of them or every
 /// vertex of a face when there are fewer. The first is the vertex farthest from the centroid of
 /// the face vertices; ties go to the lower index, so the result is deterministic and does not
-/// depend on the mesh's placement, rotation or scale.
-std::vector<int> farthest_point_samples(const TriangleMesh& mesh, int count);
+/// depend on the mesh's placement, rotation or scale. With `allowed` (#V, empty = all), only
+/// the allowed vertices are sampled.
+std::vector<int> farthest_point_samples(const TriangleMesh& mesh, int count, const std::vector<bool>& allowed = {});
 
 /// \brief For each vertex of `mesh` (the one the samples were drawn from), the nearest sample
 /// along the mesh's edges (multi-source Dijkstra; ties to the lower sample index). -1 for a
