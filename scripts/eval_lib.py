@@ -671,7 +671,7 @@ def two_humans(V, F, L):
 
 # --------------------------------------------------------------------------- dense map
 
-def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU, dense_options=None):
+def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU, dense_options=None, references=False):
     """The dense maps of a result scored like the Princeton protocol on ``rows`` ground-truth
     points spread evenly over the ground truth (every (n/rows)-th vertex of an ``index`` pair,
     every (k/rows)-th row of a ``dense`` pair): the landmark map (``symcorr.landmark_maps`` from
@@ -679,7 +679,12 @@ def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU, dense_optio
     (``symcorr.dense_map``; a point's error is the barycentric mix of its face corners' geodesic
     errors). For each: the share within tau·sqrt(A_T) (geodesic on the target), within 0.1, its
     mean error in sqrt(A_T) units and, for ``dense`` pairs, the share within tau of the truth or of
-    its left/right swap. None when fewer than three matches."""
+    its left/right swap. None when fewer than three matches.
+
+    With ``references``, the same scores for two maps that do not use the match (under
+    ``"references"``, with every point's error under ``"curves"`` for the cumulative plot): pyFM +
+    ZoomOut (``pyfm_reference_map``) and the nearest vertex after aligning the bounding boxes (what
+    Blender's Data Transfer does with overlapping objects)."""
     sv = {f["id"]: int(f["surface_vertex"]) for f in result["source"]["feature_nodes"]}
     tv = {f["id"]: int(f["surface_vertex"]) for f in result["target"]["feature_nodes"]}
     pairs = [(sv[m["source"]], tv[m["target"]]) for m in result["matches"]]
@@ -717,12 +722,58 @@ def dense_map_accuracy(symcorr, gt, result, S, T, rows=200, tau=TAU, dense_optio
            "refined_within": float(np.mean(rerr <= tau)), "refined_within_01": float(np.mean(rerr <= 0.1)),
            "refined_mean_error": float(np.mean(rerr)), "refined_s": refined_s,
            "refined_timings_ms": {k: float(v) for k, v in refined["timings_ms"].items()}}
+    Ds = None
     if swap is not None:
         Ds = np.asarray(solver.distances([int(v) for v in swap]), dtype=float).reshape(T.n, len(swap))
         es, res = errors(Ds)
         out["within_flip"] = float(np.mean(np.minimum(err, es) <= tau))
         out["refined_within_flip"] = float(np.mean(np.minimum(rerr, res) <= tau))
+    if references:
+        out["curves"] = {"landmark": err.round(4).tolist(), "refined": rerr.round(4).tolist()}
+        out["references"] = {}
+        maps = {"nearest": (bbox_nearest_map(S.V, T.V), 0.0)}
+        pyfm = pyfm_reference_map(S.V, S.F, T.V, T.F)
+        if pyfm is not None:
+            maps["pyfm"] = pyfm
+        for name, (to_t, seconds) in maps.items():
+            e = D[to_t[src], cols] / T.sqrt_area
+            ref = {"within": float(np.mean(e <= tau)), "within_01": float(np.mean(e <= 0.1)),
+                   "mean_error": float(np.mean(e)), "seconds": seconds}
+            if Ds is not None:
+                ref["within_flip"] = float(np.mean(np.minimum(e, Ds[to_t[src], cols] / T.sqrt_area) <= tau))
+            out["references"][name] = ref
+            out["curves"][name] = e.round(4).tolist()
     return out
+
+
+def bbox_nearest_map(VS, VT):
+    """For every source vertex the nearest target vertex once the source's bounding box is scaled
+    and moved onto the target's (per axis): Blender's Data Transfer "nearest vertex" on two
+    overlapping objects."""
+    from scipy.spatial import cKDTree
+
+    lo_s, hi_s, lo_t, hi_t = VS.min(axis=0), VS.max(axis=0), VT.min(axis=0), VT.max(axis=0)
+    moved = lo_t + (VS - lo_s) * (hi_t - lo_t) / np.maximum(hi_s - lo_s, 1e-300)
+    return cKDTree(VT).query(moved)[1].astype(np.int64)
+
+
+def pyfm_reference_map(VS, FS, VT, FT):
+    """pyFM + ZoomOut (scripts/pyfm_map.py) in build/venv-bench: (source → target vertex ids,
+    seconds), or None when that environment is missing (scripts/setup.sh makes it)."""
+    import subprocess
+    import tempfile
+
+    here = os.path.dirname(os.path.abspath(__file__))
+    python = os.path.join(os.path.dirname(here), "build", "venv-bench", "bin", "python")
+    if not os.path.exists(python):
+        return None
+    with tempfile.TemporaryDirectory(prefix="symcorr-pyfm-") as tmp:
+        src, dst = os.path.join(tmp, "in.npz"), os.path.join(tmp, "out.npz")
+        np.savez(src, VS=VS, FS=FS.astype(np.int64), VT=VT, FT=FT.astype(np.int64))
+        subprocess.run([python, os.path.join(here, "pyfm_map.py"), src, dst], check=True,
+                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        d = np.load(dst)
+        return np.asarray(d["to_target"], dtype=np.int64), float(d["seconds"])
 
 
 def partial_map_accuracy(symcorr, result, PS, PT, VC, FC, T, figure, dense_options=None):

@@ -169,6 +169,7 @@ def audit_runner(ap, argv, prefix):
         ap.error("--tolerances wants NAME=NUMBER,...")
     args.disable, args.no_orientation, args.prepare_options, args.perturb = [], False, {}, 1
     args.dense_options = {}
+    args.dense_references = False
     if args.skeleton_cache:
         args.skeleton_cache = os.path.abspath(args.skeleton_cache)
         os.makedirs(args.skeleton_cache, exist_ok=True)
@@ -518,10 +519,12 @@ class Runner:
                 first = S.n if row.get("graded_copy") == 2 else 0
                 figure[first:first + S.n] = True
                 row["partial_map"] = E.partial_map_accuracy(symcorr, res, ps["shape"], pt["shape"], VC, FC, T, figure,
-                                                            dense_options=self.args.dense_options)
+                                                            dense_options=self.args.dense_options,
+                                                         references=self.args.dense_references)
             if gt.form in ("index", "dense") and not job.composite and not self.args.no_dense_map:
                 row["dense_map"] = E.dense_map_accuracy(symcorr, gt, res, S, T, tau=self.args.tau,
-                                                         dense_options=self.args.dense_options)
+                                                         dense_options=self.args.dense_options,
+                                                         references=self.args.dense_references)
             row["source_features"] = src["feature_nodes"]
             row["target_features"] = tgt["feature_nodes"]
             row["symmetry_pairs"] = [src.get("symmetry_pairs"), tgt.get("symmetry_pairs")]
@@ -579,6 +582,33 @@ def per_pair_table(rows):
             fmt(r.get("recall_flip")), fmt(r.get("prepare_source_s")), fmt(r.get("prepare_target_s")),
             fmt(r.get("match_ms"), 1), fmt(r.get("pair_s"), 1), "; ".join(note)))
     return out
+
+
+def plot_curves(rows, path):
+    """Cumulative error curves of the dense maps (share of points within e·sqrt(A_T), e from 0 to
+    0.25), averaged over the pairs of each half that have all four maps."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    thresholds = np.linspace(0.0, 0.25, 101)
+    names = [("refined", "symcorr refined map"), ("landmark", "symcorr landmark map"),
+             ("pyfm", "pyFM + ZoomOut"), ("nearest", "nearest vertex (bounding boxes)")]
+    fig, axes = plt.subplots(1, len(HALVES), figsize=(5.5 * len(HALVES), 4.2), sharey=True)
+    for ax, h in zip(np.atleast_1d(axes), HALVES):
+        curves = [r["dense_map"]["curves"] for r in rows if r.get("half") == h and r.get("dense_map")
+                  and set(k for k, _ in names) <= set(r["dense_map"].get("curves", {}))]
+        for key, label in names:
+            if curves:
+                share = np.mean([[np.mean(np.asarray(c[key]) <= t) for t in thresholds] for c in curves], axis=0)
+                ax.plot(thresholds, share, label=label)
+        ax.set_title("%s half (%d pairs)" % (h, len(curves)))
+        ax.set_xlabel("geodesic error / sqrt(area)")
+        ax.grid(alpha=0.3)
+    np.atleast_1d(axes)[0].set_ylabel("share of ground-truth points")
+    np.atleast_1d(axes)[0].legend(loc="lower right", fontsize=8)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
 
 
 def composite_table(rows):
@@ -732,6 +762,33 @@ def halves_table(rows, modes):
                 d["within"], d["within_01"], fmt(d.get("within_flip")), d["mean_error"],
                 d["refined_within"], d["refined_within_01"], fmt(d.get("refined_within_flip")),
                 d["refined_mean_error"], d["refined_s"]))
+        refd = [r for r in dense if r["dense_map"].get("references")]
+        if refd:
+            out += ["", "Against references that do not use the match: pyFM (WKS descriptors, 35 eigenfunctions, "
+                    "ZoomOut to 150; build/venv-bench) and the nearest vertex after aligning the bounding boxes "
+                    "(Blender's Data Transfer on overlapping objects). ≤ 0.25 / ≤ 0.1 / mean error; time in s.", "",
+                    "| half | category | source | target | refined | landmark | pyFM + ZoomOut | pyFM s | nearest vertex |",
+                    "|---|---|---|---|---|---|---|---:|---|"]
+            trio = lambda w, w1, me: "%.2f / %.2f / %.3f" % (w, w1, me)  # noqa: E731
+            for r in refd:
+                d = r["dense_map"]
+                pf, nn = d["references"].get("pyfm"), d["references"]["nearest"]
+                out.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                    r.get("half", "-"), r["category"], mesh_label(r["source"]), mesh_label(r["target"]),
+                    trio(d["refined_within"], d["refined_within_01"], d["refined_mean_error"]),
+                    trio(d["within"], d["within_01"], d["mean_error"]),
+                    trio(pf["within"], pf["within_01"], pf["mean_error"]) if pf else "-",
+                    fmt(pf["seconds"], 1) if pf else "-", trio(nn["within"], nn["within_01"], nn["mean_error"])))
+            for h in HALVES:
+                hr = [r["dense_map"] for r in refd if r.get("half") == h and "pyfm" in r["dense_map"]["references"]]
+                if hr:
+                    better = sum(d["refined_mean_error"] <= d["references"]["pyfm"]["mean_error"] for d in hr)
+                    out += ["", "%s: refined map's mean error ≤ pyFM + ZoomOut's on %d of %d pairs; mean errors: "
+                            "refined %.3f, pyFM %.3f, landmark %.3f, nearest vertex %.3f." % (
+                                h, better, len(hr), mean([d["refined_mean_error"] for d in hr]),
+                                mean([d["references"]["pyfm"]["mean_error"] for d in hr]),
+                                mean([d["mean_error"] for d in hr]),
+                                mean([d["references"]["nearest"]["mean_error"] for d in hr]))]
         for h in HALVES:
             for m in modes:
                 for key, label in (("within", "landmark map"), ("refined_within", "refined map")):
@@ -1052,6 +1109,10 @@ def main(argv=None):
     ap.add_argument("--dense-options", default="", metavar="NAME=X,...",
                     help="options of symcorr.dense_map for the refined map (basis_size, samples, proxy_vertices, "
                          "anchor_share, ...)")
+    ap.add_argument("--dense-references", action="store_true",
+                    help="also score pyFM + ZoomOut (build/venv-bench, minutes a pair) and the bounding-box nearest "
+                         "vertex on the dense pairs, and plot the cumulative error curves (--curves-png)")
+    ap.add_argument("--curves-png", metavar="FILE", help="with --dense-references: cumulative error curves plot")
     ap.add_argument("--no-details", action="store_true", help="leave the wrong-match listing out of the Markdown")
     ap.add_argument("--no-dense-map", action="store_true",
                     help="do not score the dense map of same-class pairs (index / dense ground truth)")
@@ -1139,6 +1200,8 @@ def main(argv=None):
         if args.out_md:
             with open(args.out_md, "w") as fh:
                 fh.write(text)
+        if args.curves_png:
+            plot_curves(rows, args.curves_png)
         if args.out_json:
             doc = {"format": "symcorr.evaluate/1", "data": args.data, "modes": modes,
                    "orientation": not args.no_orientation, "disable": args.disable,

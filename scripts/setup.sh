@@ -4,6 +4,8 @@
 #   SYMCORR_BUILD_TYPE=Debug|Release (default Release)   SYMCORR_SANITIZE=ON|OFF
 #   SYMCORR_SKIP_APT=1 skips the package step (already installed).
 #   SYMCORR_SKIP_BPY=1 skips the bpy virtual environment (build/venv-bpy, scripts/requirements-bpy.txt).
+#   SYMCORR_SKIP_BENCH=1 skips the benchmark references' environment (build/venv-bench,
+#   scripts/requirements-bench.txt: pyFM for `evaluate.py --dense-references`).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -56,4 +58,20 @@ if [ "${SYMCORR_SKIP_BPY:-0}" != "1" ]; then
     cp scripts/requirements-bpy.txt "$VENV/requirements.txt"
   fi
   echo "[setup] bpy $("$VENV/bin/python" -c 'import bpy; print(bpy.app.version_string)') in $VENV"
+fi
+
+# The dense-map benchmark's reference (pyFM + ZoomOut), pinned, in its own virtual environment:
+# only `scripts/evaluate.py --dense-references` runs it, in a subprocess. Reinstalled when the
+# requirements change.
+if [ "${SYMCORR_SKIP_BENCH:-0}" != "1" ]; then
+  VENV=build/venv-bench
+  if ! cmp -s scripts/requirements-bench.txt "$VENV/requirements.txt" 2>/dev/null; then
+    echo "[setup] benchmark references: $VENV (scripts/requirements-bench.txt)"
+    rm -rf "$VENV"
+    /usr/bin/python3 -m venv "$VENV"
+    "$VENV/bin/pip" install -q --no-deps -r scripts/requirements-bench.txt 2>&1 | grep -v "^WARNING: Location" || true
+    "$VENV/bin/python" -c "import pyFM" || { echo "[setup] pyFM did not install"; exit 1; }
+    cp scripts/requirements-bench.txt "$VENV/requirements.txt"
+  fi
+  echo "[setup] pyFM $("$VENV/bin/python" -c 'import pyFM; from importlib.metadata import version; print(version("pyfmaps"))' 2>/dev/null) in $VENV"
 fi

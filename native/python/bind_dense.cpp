@@ -56,18 +56,8 @@ void bind_dense(py::module_& m) {
         DenseMap map;
         {
           py::gil_scoped_release release;
-          validate_options(o);
-          DenseShapeOptions so;
-          so.basis_size = o.basis_size;
-          so.proxy_vertices = o.proxy_vertices;
-          ScopedStageTimer timer(map.timings, "shapes");
-          const DenseShape s = prepare_dense_shape(source, so), t = prepare_dense_shape(target, so);
-          timer.stop();
-          StageTimings shapes = map.timings;
-          map = dense_map(source, s, target, t, pairs, o, source_region.value_or(std::vector<bool>{}),
+          map = dense_map(source, target, pairs, o, source_region.value_or(std::vector<bool>{}),
                           target_region.value_or(std::vector<bool>{}));
-          shapes.merge(map.timings);
-          map.timings = std::move(shapes);
         }
         py::dict d;
         d["to_target"] = surface_map_dict(map.to_target);

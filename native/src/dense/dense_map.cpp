@@ -21,7 +21,8 @@ void validate_options(const DenseMapOptions& o) {
 }
 
 DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target, const std::vector<std::pair<int, int>>& pairs,
-                   const DenseMapOptions& options) {
+                   const DenseMapOptions& options, const std::vector<bool>& source_region,
+                   const std::vector<bool>& target_region) {
   validate_options(options);
   StageTimings timings;
   ScopedStageTimer timer(timings, "shapes");
@@ -31,7 +32,7 @@ DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target, const
   const DenseShape s = prepare_dense_shape(source, so);
   const DenseShape t = prepare_dense_shape(target, so);
   timer.stop();
-  DenseMap out = dense_map(source, s, target, t, pairs, options);
+  DenseMap out = dense_map(source, s, target, t, pairs, options, source_region, target_region);
   timings.merge(out.timings);
   out.timings = std::move(timings);
   return out;

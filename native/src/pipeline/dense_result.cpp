@@ -41,20 +41,7 @@ DenseMap dense_map_of_match(const PreparedShape& P, const PreparedShape& Q, cons
   if (pairs.size() < 3)
     throw InvalidInputError("a dense map needs at least three matched features with distinct surface vertices (the match has " +
                             std::to_string(pairs.size()) + ")");
-  validate_options(options);
-  DenseMap out;
-  StageTimings timings;
-  ScopedStageTimer timer(timings, "shapes");
-  DenseShapeOptions so;
-  so.basis_size = options.basis_size;
-  so.proxy_vertices = options.proxy_vertices;
-  const DenseShape s = prepare_dense_shape(P.mesh, so);
-  const DenseShape t = prepare_dense_shape(Q.mesh, so);
-  timer.stop();
-  out = dense_map(P.mesh, s, Q.mesh, t, pairs, options, matched_region(P, r, true), matched_region(Q, r, false));
-  timings.merge(out.timings);
-  out.timings = std::move(timings);
-  return out;
+  return dense_map(P.mesh, Q.mesh, pairs, options, matched_region(P, r, true), matched_region(Q, r, false));
 }
 
 }  // namespace symcorr

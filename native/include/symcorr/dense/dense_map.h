@@ -53,8 +53,10 @@ void validate_options(const DenseMapOptions& options);
 /// or to restrict the map to regions.
 /// \throw InvalidInputError for fewer than three distinct pairs, vertices out of range, meshes
 ///        with fewer vertices than `basis_size`, bad options; SolverError when a basis fails.
+/// `source_region` / `target_region` as in the overload below.
 DenseMap dense_map(const TriangleMesh& source, const TriangleMesh& target,
-                   const std::vector<std::pair<int, int>>& pairs, const DenseMapOptions& options = {});
+                   const std::vector<std::pair<int, int>>& pairs, const DenseMapOptions& options = {},
+                   const std::vector<bool>& source_region = {}, const std::vector<bool>& target_region = {});
 
 /// \brief `dense_map` with prepared shapes (`prepare_dense_shape` of each mesh, bases of at
 /// least `basis_size` eigenfunctions), reusable across pairs.
