@@ -8,6 +8,7 @@
 #include <utility>
 
 #include "symcorr/core/exceptions.h"
+#include "symcorr/core/parallel.h"
 #include "symcorr/core/topology.h"
 
 namespace symcorr {
@@ -124,7 +125,7 @@ std::pair<double, Eigen::Vector3d> triangle_projection(const Eigen::VectorXd& a,
 }  // namespace
 
 SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::MatrixXd& embedding, const Eigen::MatrixXd& query,
-                              const std::vector<int>& start) {
+                              const std::vector<int>& start, int threads) {
   const int nv = mesh.n_vertices();
   if (embedding.rows() != nv) throw InvalidInputError("project to surface: the embedding needs one row per vertex");
   if (embedding.cols() != query.cols()) throw InvalidInputError("project to surface: embedding and query columns differ");
@@ -140,10 +141,12 @@ SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::MatrixXd& e
   out.vertex.assign(static_cast<size_t>(nq), -1);
   out.face.assign(static_cast<size_t>(nq), -1);
   out.barycentric = RowMatrixX3d::Zero(nq, 3);
-  for (Eigen::Index q = 0; q < nq; ++q) {
-    int v = start[static_cast<size_t>(q)];
-    if (v < 0) continue;
+  for (int v : start)
     if (v >= nv) throw InvalidInputError("project to surface: a start vertex is out of range");
+  // One query: descend from its start, then project onto the faces around the vertex found.
+  auto project = [&](Eigen::Index q) {
+    int v = start[static_cast<size_t>(q)];
+    if (v < 0) return;
     const Eigen::VectorXd x = query.row(q).transpose();
     double best = (embedding.row(v).transpose() - x).squaredNorm();
     // Steepest descent along the edges; each step strictly lowers the distance, so it ends.
@@ -173,7 +176,11 @@ SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::MatrixXd& e
         out.barycentric.row(q) = w.transpose();
       }
     }
-  }
+  };
+  // Queries are independent and each writes only its own rows: split them over threads.
+  parallel_ranges(nq, threads, [&](long long first, long long last) {
+    for (long long q = first; q < last; ++q) project(static_cast<Eigen::Index>(q));
+  });
   return out;
 }
 

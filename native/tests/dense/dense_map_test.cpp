@@ -123,6 +123,35 @@ TEST(SurfaceMap, ProjectionRecoversPointsInsideFaces) {
   }
 }
 
+TEST(SurfaceMap, ProjectionDoesNotDependOnTheThreadCount) {
+  const TriangleMesh m = make_humanoid(coarse());
+  const Eigen::MatrixXd embedding = m.V;
+  Eigen::MatrixXd query = m.V;
+  query.col(0).array() += 0.01;  // off the surface a little
+  std::vector<int> start(static_cast<size_t>(m.n_vertices()));
+  for (int v = 0; v < m.n_vertices(); ++v) start[v] = (v * 7) % m.n_vertices();  // scattered starts
+  const SurfaceMap one = project_to_surface(m, embedding, query, start, 1);
+  const SurfaceMap two = project_to_surface(m, embedding, query, start, 2);
+  const SurfaceMap three = project_to_surface(m, embedding, query, start, 3);
+  EXPECT_EQ(one.face, two.face);
+  EXPECT_EQ(one.face, three.face);
+  EXPECT_EQ(one.barycentric, two.barycentric);
+  EXPECT_EQ(one.vertex, three.vertex);
+}
+
+TEST(DenseMap, SameInputSameMap) {
+  const TriangleMesh m = make_humanoid(coarse());
+  std::vector<std::pair<int, int>> pairs;
+  for (int v : spread(m, 6)) pairs.push_back({v, v});
+  DenseMapOptions o;
+  o.basis_size = 40;
+  o.samples = 500;
+  const DenseMap a = dense_map(m, m, pairs, o), b = dense_map(m, m, pairs, o);
+  EXPECT_EQ(a.to_target.face, b.to_target.face);
+  EXPECT_EQ(a.to_target.barycentric, b.to_target.barycentric);
+  EXPECT_EQ(a.functional_map, b.functional_map);
+}
+
 TEST(SurfaceMap, FarthestPointSamplesDoNotDependOnPlacement) {
   const TriangleMesh m = make_humanoid(coarse());
   TriangleMesh moved = m;
