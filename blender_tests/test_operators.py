@@ -566,6 +566,65 @@ def test_weights_and_uvs_are_interpolated_across_resolutions(addon):
     assert np.median(np.linalg.norm(buv - VB[bl][:, [0, 2]], axis=1)) < 0.01 * size
 
 
+def _posed_humanoid(name, angle):
+    """The generated humanoid with feet (they point forward, so its left and right differ: a
+    mirror-symmetric body without them has two equally right answers) with its +x arm lowered by
+    ``angle`` (radians) about the shoulder, blended over the shoulder so the surface stays smooth:
+    the same vertices in another pose."""
+    from symcorr_blender import mesh_data
+
+    V, F = shape_arrays("humanoid_feet", 0.03)
+    V = np.array(V, dtype=float)
+    t = np.clip((V[:, 0] - 0.22) / 0.12, 0.0, 1.0)
+    a = angle * t * t * (3 - 2 * t)  # smoothstep over the shoulder
+    pivot = np.array([0.25, 0.0, 1.3])
+    d = V - pivot
+    posed = V.copy()
+    posed[:, 0] = pivot[0] + np.cos(a) * d[:, 0] + np.sin(a) * d[:, 2]
+    posed[:, 2] = pivot[2] - np.sin(a) * d[:, 0] + np.cos(a) * d[:, 2]
+    return mesh_data.new_mesh_object(name, posed, F)
+
+
+def test_weights_transfer_between_two_poses_and_back(addon):
+    """Two poses of one character (same vertex ids, so the answer is known): a weight graded across
+    the body arrives with a bounded error, source → target and target → source (Reverse)."""
+    import bpy
+
+    a = _posed_humanoid("A", 0.0)
+    b = _posed_humanoid("B", math.radians(50))
+    select([a, b], b)
+    assert op("match_selected")() == {"FINISHED"}
+    V = np.array([v.co[:] for v in a.data.vertices])
+    truth = np.clip((V[:, 0] + 0.75) / 1.5, 0.0, 1.0)  # 0 at the -x hand, 1 at the +x hand
+    g = a.vertex_groups.new(name="grade")
+    for i, w in enumerate(truth):
+        g.add([i], float(w), 'REPLACE')
+    select([a, b], b)
+    assert op("transfer")() == {"FINISHED"}
+    got = np.zeros(len(V))
+    gi = b.vertex_groups["grade"].index
+    for v in b.data.vertices:
+        for e in v.groups:
+            if e.group == gi:
+                got[v.index] = e.weight
+    err = np.abs(got - truth)
+    assert np.median(err) < 0.02 and np.percentile(err, 95) < 0.08, (np.median(err), np.percentile(err, 95))
+    # Back: a group made on the posed target lands on the source's same vertices.
+    h = b.vertex_groups.new(name="back")
+    for i, w in enumerate(truth):
+        h.add([i], float(1.0 - w), 'REPLACE')
+    assert op("transfer")(reverse=True) == {"FINISHED"}
+    assert "B → A" in bpy.context.scene.symcorr.last_message
+    back = np.zeros(len(V))
+    hi = a.vertex_groups["back"].index
+    for v in a.data.vertices:
+        for e in v.groups:
+            if e.group == hi:
+                back[v.index] = e.weight
+    err = np.abs(back - (1.0 - truth))
+    assert np.median(err) < 0.02 and np.percentile(err, 95) < 0.08, (np.median(err), np.percentile(err, 95))
+
+
 def test_transfer_falls_back_on_the_landmark_map_and_says_so(addon, monkeypatch):
     import bpy
     from symcorr_blender import engine

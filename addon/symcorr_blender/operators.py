@@ -532,13 +532,18 @@ class SYMCORR_OT_transfer(NeedsSelection, GuardedOperator, bpy.types.Operator):
     vertex_groups: BoolProperty(name="Vertex groups", default=True, description="Skin weights and other groups")
     attributes: BoolProperty(name="Attributes", default=True, description="Generic per-vertex attributes")
     uv_maps: BoolProperty(name="UV maps", default=True, description="UV maps, per face corner")
+    reverse: BoolProperty(name="Reverse", default=False,
+                          description="Copy from the target back onto the source, through the same match")
 
     def run(self, context):
         source, target, result = _pair_with_result(context)
-        back, _, how, *_ = transfer.surface_maps(engine.module(), source, target, result)
-        groups = transfer.transfer_vertex_groups(source, target, back) if self.vertex_groups else []
-        attrs = transfer.transfer_attributes(source, target, back) if self.attributes else []
-        uvs = transfer.transfer_uv_maps(source, target, back) if self.uv_maps else []
+        back, forward, how, *_ = transfer.surface_maps(engine.module(), source, target, result)
+        vmap = back
+        if self.reverse:  # the same map, read the other way: every source vertex's point on the target
+            source, target, vmap = target, source, forward
+        groups = transfer.transfer_vertex_groups(source, target, vmap) if self.vertex_groups else []
+        attrs = transfer.transfer_attributes(source, target, vmap) if self.attributes else []
+        uvs = transfer.transfer_uv_maps(source, target, vmap) if self.uv_maps else []
         if not groups and not attrs and not uvs:
             return f"'{source.name}' has no vertex groups, attributes or UV maps to transfer"
         return (f"{source.name} → {target.name}: {len(groups)} vertex groups, {len(attrs)} attributes, "
