@@ -637,7 +637,7 @@ def test_transfer_falls_back_on_the_landmark_map_and_says_so(addon, monkeypatch)
     def broken(*args, **kwargs):
         raise sc.SolverError("Laplace basis: the eigensolver did not converge")
 
-    monkeypatch.setattr(sc, "dense_map", broken)
+    monkeypatch.setattr(sc, "dense_map_prepared", broken)
     select([a, b], b)
     assert op("transfer")() == {"FINISHED"}
     message = bpy.context.scene.symcorr.last_message

@@ -84,6 +84,7 @@ class SYMCORR_PT_main(bpy.types.Panel):
         box.label(text="Transfer to active", icon='MOD_DATA_TRANSFER')
         col = box.column(align=True)
         col.operator("symcorr.transfer", text="Weights & Attributes")
+        col.operator("symcorr.transfer", text="Back to Source", icon='LOOP_BACK').reverse = True
         col.operator("symcorr.transfer_rig", text="Rig & Motion", icon='ARMATURE_DATA')
 
         links_obj = links.links_object_for(context)

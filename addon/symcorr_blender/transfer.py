@@ -9,6 +9,8 @@ source triangle's own UV corners). Meshes too small for the map's basis, or a ma
 computed, fall back on the landmark map (``symcorr.landmark_maps``: the source vertex with the most
 similar geodesic distances), said in the operator's message.
 """
+import hashlib
+
 import numpy as np
 
 from . import mesh_data
@@ -77,12 +79,30 @@ def _basis_size(n):
     return int(min(100, max(2, n // 3)))
 
 
+_DENSE_SHAPES = {}  # (mesh digest, basis size) -> symcorr.DenseShape, the few last used
+_DENSE_SHAPES_KEPT = 4
+
+
+def _dense_shape(sc, V, F, basis):
+    """The mesh's dense-map data (proxy, basis: about half of a map's time), kept for the next
+    transfer of an unchanged mesh."""
+    key = (hashlib.sha1(np.ascontiguousarray(V).tobytes() + np.ascontiguousarray(F).tobytes()).hexdigest(), basis)
+    shape = _DENSE_SHAPES.pop(key, None)
+    if shape is None:
+        shape = sc.dense_shape(V, F, basis_size=basis)
+    _DENSE_SHAPES[key] = shape  # most recent last
+    while len(_DENSE_SHAPES) > _DENSE_SHAPES_KEPT:
+        _DENSE_SHAPES.pop(next(iter(_DENSE_SHAPES)))
+    return shape
+
+
 def surface_maps(sc, source, target, result, what="a transfer"):
     """``(target → source PointMap, source → target PointMap, how, VS, FS, VT, FT)``; ``how`` says
     which map was used ("surface map" or "landmark map (...why...)")."""
     pairs, VS, FS, VT, FT = _checked_inputs(source, target, result, what)
     try:
-        d = sc.dense_map(VS, FS, VT, FT, pairs, basis_size=_basis_size(min(len(VS), len(VT))))
+        basis = _basis_size(min(len(VS), len(VT)))
+        d = sc.dense_map_prepared(_dense_shape(sc, VS, FS, basis), _dense_shape(sc, VT, FT, basis), pairs)
         return (PointMap.of_surface(d["to_source"], FS), PointMap.of_surface(d["to_target"], FT), "surface map",
                 VS, FS, VT, FT)
     except (ValueError, sc.SolverError) as e:

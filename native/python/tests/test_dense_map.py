@@ -94,3 +94,17 @@ def test_matched_regions_leave_a_prop_unmapped(symcorr):
     assert np.all(face[len(VH):] == -1) and np.mean(face[:len(VH)] >= 0) > 0.98
     with pytest.raises(ValueError, match="out of range"):
         symcorr.matched_regions(P, Q, [(0, 999)])
+
+
+def test_prepared_dense_shapes_give_the_same_map(symcorr):
+    VA, FA = symcorr.make_shape("quadruped", 0.035)
+    VB, FB = symcorr.make_shape("quadruped", 0.03)
+    pairs = [(a, int(np.argmin(np.linalg.norm(VB - VA[a], axis=1)))) for a in (0, 400, 800, 1200, 1600, 2000)]
+    direct = symcorr.dense_map(VA, FA, VB, FB, pairs, basis_size=50, samples=700)
+    A, B = symcorr.dense_shape(VA, FA, basis_size=50), symcorr.dense_shape(VB, FB, basis_size=50)
+    assert isinstance(A, symcorr.DenseShape) and A.n_vertices == len(VA) and A.basis_size == 50
+    assert not A.decimated and A.prepare_ms > 0
+    again = symcorr.dense_map_prepared(A, B, pairs, samples=700)
+    assert np.array_equal(direct["to_target"]["face"], again["to_target"]["face"])
+    assert np.array_equal(direct["to_source"]["barycentric"], again["to_source"]["barycentric"])
+    assert "shapes" in direct["timings_ms"] and "shapes" not in again["timings_ms"]
