@@ -8,6 +8,7 @@
 #include <string>
 
 #include "symcorr/core/exceptions.h"
+#include "symcorr/core/parallel.h"
 
 namespace symcorr {
 
@@ -16,18 +17,22 @@ std::vector<int> nearest_rows_brute_force(const Eigen::MatrixXd& data, const Eig
   std::vector<int> best(static_cast<size_t>(query.rows()), -1);
   if (data.rows() == 0) return best;
   const Eigen::VectorXd data_norm = data.rowwise().squaredNorm();
-  constexpr Eigen::Index kBlock = 512;  // query rows per block: bounds the distance block's memory
-  for (Eigen::Index start = 0; start < query.rows(); start += kBlock) {
-    const Eigen::Index rows = std::min(kBlock, query.rows() - start);
-    // |d|² − 2 q·d (the query's own norm does not change the argmin)
-    const Eigen::MatrixXd score =
-        (-2.0 * query.middleRows(start, rows) * data.transpose()).rowwise() + data_norm.transpose();
-    for (Eigen::Index r = 0; r < rows; ++r) {
-      Eigen::Index arg = 0;
-      score.row(r).minCoeff(&arg);  // first minimum: ties go to the lower index
-      best[static_cast<size_t>(start + r)] = static_cast<int>(arg);
+  constexpr Eigen::Index kBlock = 256;  // query rows per block: bounds the distance block's memory
+  const Eigen::Index blocks = (query.rows() + kBlock - 1) / kBlock;
+  // Blocks are independent and write their own rows: split them over threads.
+  parallel_ranges(blocks, 0, [&](long long first, long long last) {
+    for (long long b = first; b < last; ++b) {
+      const Eigen::Index start = b * kBlock, rows = std::min(kBlock, query.rows() - start);
+      // |d|² − 2 q·d (the query's own norm does not change the argmin)
+      const Eigen::MatrixXd score =
+          (-2.0 * query.middleRows(start, rows) * data.transpose()).rowwise() + data_norm.transpose();
+      for (Eigen::Index r = 0; r < rows; ++r) {
+        Eigen::Index arg = 0;
+        score.row(r).minCoeff(&arg);  // first minimum: ties go to the lower index
+        best[static_cast<size_t>(start + r)] = static_cast<int>(arg);
+      }
     }
-  }
+  });
   return best;
 }
 
