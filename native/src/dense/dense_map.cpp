@@ -82,7 +82,9 @@ DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const Triang
   std::vector<std::pair<int, int>> proxy_pairs;
   for (const auto& [a, b] : pairs)
     if (s.proxy_vertex[a] >= 0 && t.proxy_vertex[b] >= 0) proxy_pairs.push_back({s.proxy_vertex[a], t.proxy_vertex[b]});
-  const LandmarkMaps initial = landmark_vertex_maps(s.proxy, t.proxy, proxy_pairs);
+  const LandmarkMaps initial = s.solver && t.solver
+                                   ? landmark_vertex_maps(s.proxy, *s.solver, t.proxy, *t.solver, proxy_pairs)
+                                   : landmark_vertex_maps(s.proxy, t.proxy, proxy_pairs);
   landmark_timer.stop();
 
   // 2. ZoomOut on samples of the proxies.

@@ -50,6 +50,7 @@ DenseShape prepare_dense_shape(const TriangleMesh& mesh, const DenseShapeOptions
   LaplaceBasisOptions bo;
   bo.count = options.basis_size;
   out.basis = laplace_basis(out.proxy, bo);
+  out.solver = std::make_shared<const HeatMethodSolver>(out.proxy);
   if (!out.decimated) {
     out.mesh_basis = out.basis.eigenvectors;
     return out;

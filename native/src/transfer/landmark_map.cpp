@@ -118,9 +118,9 @@ std::vector<std::pair<int, int>> farthest_partners(const Eigen::MatrixXd& Ds, co
 }
 
 /// Descriptor rows of both meshes: the distance block, then the weighted orientation block.
-std::pair<Descriptors, Descriptors> descriptors(const TriangleMesh& source, const std::vector<int>& ls,
-                                                const TriangleMesh& target, const std::vector<int>& lt) {
-  const HeatMethodSolver solver_s(source), solver_t(target);
+std::pair<Descriptors, Descriptors> descriptors(const TriangleMesh& source, const HeatMethodSolver& solver_s,
+                                                const std::vector<int>& ls, const TriangleMesh& target,
+                                                const HeatMethodSolver& solver_t, const std::vector<int>& lt) {
   const Eigen::MatrixXd Ds = landmark_distances(solver_s, source, ls);
   const Eigen::MatrixXd Dt = landmark_distances(solver_t, target, lt);
   const std::vector<std::pair<int, int>> partners = farthest_partners(Ds, ls, Dt, lt);
@@ -161,7 +161,8 @@ LandmarkMap nearest_rows(const Descriptors& data, const Descriptors& query) {
 }
 
 /// Descriptor tables of both meshes from checked, de-duplicated landmark pairs.
-std::pair<Descriptors, Descriptors> landmark_descriptors(const TriangleMesh& source, const TriangleMesh& target,
+std::pair<Descriptors, Descriptors> landmark_descriptors(const TriangleMesh& source, const HeatMethodSolver* solver_s,
+                                                         const TriangleMesh& target, const HeatMethodSolver* solver_t,
                                                          const std::vector<std::pair<int, int>>& pairs,
                                                          const LandmarkMapOptions& options) {
   std::vector<int> ls, lt;
@@ -181,20 +182,29 @@ std::pair<Descriptors, Descriptors> landmark_descriptors(const TriangleMesh& sou
   if (static_cast<int>(ls.size()) < options.min_landmarks)
     throw InvalidInputError("a dense map needs at least " + std::to_string(options.min_landmarks) +
                             " landmark pairs (got " + std::to_string(ls.size()) + ")");
-  return descriptors(source, ls, target, lt);
+  if (solver_s && solver_t) return descriptors(source, *solver_s, ls, target, *solver_t, lt);
+  const HeatMethodSolver own_s(source), own_t(target);
+  return descriptors(source, own_s, ls, target, own_t, lt);
 }
 
 }  // namespace
 
 LandmarkMap landmark_vertex_map(const TriangleMesh& source, const TriangleMesh& target,
                                 const std::vector<std::pair<int, int>>& pairs, const LandmarkMapOptions& options) {
-  const auto [ds, dt] = landmark_descriptors(source, target, pairs, options);
+  const auto [ds, dt] = landmark_descriptors(source, nullptr, target, nullptr, pairs, options);
   return nearest_rows(ds, dt);
 }
 
 LandmarkMaps landmark_vertex_maps(const TriangleMesh& source, const TriangleMesh& target,
                                   const std::vector<std::pair<int, int>>& pairs, const LandmarkMapOptions& options) {
-  const auto [ds, dt] = landmark_descriptors(source, target, pairs, options);
+  const auto [ds, dt] = landmark_descriptors(source, nullptr, target, nullptr, pairs, options);
+  return {nearest_rows(ds, dt), nearest_rows(dt, ds)};
+}
+
+LandmarkMaps landmark_vertex_maps(const TriangleMesh& source, const HeatMethodSolver& source_solver,
+                                  const TriangleMesh& target, const HeatMethodSolver& target_solver,
+                                  const std::vector<std::pair<int, int>>& pairs, const LandmarkMapOptions& options) {
+  const auto [ds, dt] = landmark_descriptors(source, &source_solver, target, &target_solver, pairs, options);
   return {nearest_rows(ds, dt), nearest_rows(dt, ds)};
 }
 

@@ -11,11 +11,13 @@
 /// computed on that proxy; every full vertex then takes the basis values of its closest point on
 /// the proxy near the vertex it was collapsed into (barycentric interpolation). A non-manifold
 /// mesh, which the decimation refuses, is its own proxy.
+#include <memory>
 #include <vector>
 
 #include "symcorr/core/mesh.h"
 #include "symcorr/dense/laplace_basis.h"
 #include "symcorr/dense/surface_map.h"
+#include "symcorr/geodesics/heat_method.h"
 
 namespace symcorr {
 
@@ -31,6 +33,7 @@ struct DenseShape {
   std::vector<int> proxy_vertex;      ///< #V: proxy vertex each mesh vertex was collapsed into (identity without decimation)
   std::vector<int> mesh_vertex;       ///< #V_proxy: the mesh vertex at each proxy vertex's position
   LaplaceBasis basis;                 ///< basis of the proxy
+  std::shared_ptr<const HeatMethodSolver> solver;  ///< heat-method geodesics on the proxy (for the landmark map)
   Eigen::MatrixXd mesh_basis;         ///< #V × basis_size: the basis at every mesh vertex
   bool decimated = false;             ///< whether the proxy is a decimated copy
 };

@@ -24,6 +24,7 @@
 #include <Eigen/Core>
 
 #include "symcorr/core/mesh.h"
+#include "symcorr/geodesics/heat_method.h"
 
 namespace symcorr {
 
@@ -54,6 +55,13 @@ struct LandmarkMaps {
 
 /// \brief `landmark_vertex_map` in both directions; same checks and errors.
 LandmarkMaps landmark_vertex_maps(const TriangleMesh& source, const TriangleMesh& target,
+                                  const std::vector<std::pair<int, int>>& pairs,
+                                  const LandmarkMapOptions& options = {});
+
+/// \brief `landmark_vertex_maps` with each mesh's heat-method solver already built (its
+/// factorisations are per mesh; only the landmarks change from pair to pair).
+LandmarkMaps landmark_vertex_maps(const TriangleMesh& source, const HeatMethodSolver& source_solver,
+                                  const TriangleMesh& target, const HeatMethodSolver& target_solver,
                                   const std::vector<std::pair<int, int>>& pairs,
                                   const LandmarkMapOptions& options = {});
 
