@@ -95,31 +95,35 @@ std::vector<int> nearest_sample(const TriangleMesh& mesh, const std::vector<int>
 
 namespace {
 
-/// Closest point to q of the segment a + t (b − a), t ∈ [0, 1]: (squared distance, t).
-std::pair<double, double> segment_projection(const Eigen::VectorXd& a, const Eigen::VectorXd& b, const Eigen::VectorXd& q) {
-  const Eigen::VectorXd d = b - a;
-  const double len2 = d.squaredNorm();
-  const double t = len2 > 0.0 ? std::clamp(d.dot(q - a) / len2, 0.0, 1.0) : 0.0;
-  return {(a + t * d - q).squaredNorm(), t};
-}
-
-/// Closest point to q of the triangle (a, b, c) in the embedding: (squared distance, weights).
-std::pair<double, Eigen::Vector3d> triangle_projection(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                                                       const Eigen::VectorXd& c, const Eigen::VectorXd& q) {
-  const Eigen::VectorXd e1 = b - a, e2 = c - a, r = q - a;
-  const double g11 = e1.dot(e1), g12 = e1.dot(e2), g22 = e2.dot(e2);
+/// The closest point to q of the triangle (a, b, c) of the embedding, from the dot products of
+/// the four points only (no temporaries): with e1 = b − a, e2 = c − a, r = q − a, the point
+/// a + u e1 + v e2 is at squared distance |r|² − 2u e1·r − 2v e2·r + u²|e1|² + 2uv e1·e2 + v²|e2|².
+/// Returns (squared distance, weights of a, b, c).
+template <class Row>
+std::pair<double, Eigen::Vector3d> triangle_projection(const Row& a, const Row& b, const Row& c, const Eigen::VectorXd& q) {
+  const double aa = a.squaredNorm(), bb = b.squaredNorm(), cc = c.squaredNorm(), qq = q.squaredNorm();
+  const double ab = a.dot(b), ac = a.dot(c), bc = b.dot(c);
+  const double aq = a.dot(q.transpose()), bq = b.dot(q.transpose()), cq = c.dot(q.transpose());
+  const double g11 = bb - 2.0 * ab + aa, g12 = bc - ab - ac + aa, g22 = cc - 2.0 * ac + aa;
+  const double r1 = bq - ab - aq + aa, r2 = cq - ac - aq + aa, rr = qq - 2.0 * aq + aa;
+  auto dist2 = [&](double u, double v) {
+    return std::max(0.0, rr - 2.0 * u * r1 - 2.0 * v * r2 + u * u * g11 + 2.0 * u * v * g12 + v * v * g22);
+  };
   const double det = g11 * g22 - g12 * g12;
   if (det > 1e-14 * std::max(g11 * g22, 1e-300)) {
-    const double r1 = e1.dot(r), r2 = e2.dot(r);
     const double u = (g22 * r1 - g12 * r2) / det, v = (g11 * r2 - g12 * r1) / det;
-    if (u >= 0.0 && v >= 0.0 && u + v <= 1.0)
-      return {(a + u * e1 + v * e2 - q).squaredNorm(), Eigen::Vector3d(1.0 - u - v, u, v)};
+    if (u >= 0.0 && v >= 0.0 && u + v <= 1.0) return {dist2(u, v), Eigen::Vector3d(1.0 - u - v, u, v)};
   }
-  // Outside (or degenerate): the nearest of the three edges.
-  const auto ab = segment_projection(a, b, q), bc = segment_projection(b, c, q), ca = segment_projection(c, a, q);
-  if (ab.first <= bc.first && ab.first <= ca.first) return {ab.first, Eigen::Vector3d(1.0 - ab.second, ab.second, 0.0)};
-  if (bc.first <= ca.first) return {bc.first, Eigen::Vector3d(0.0, 1.0 - bc.second, bc.second)};
-  return {ca.first, Eigen::Vector3d(ca.second, 0.0, 1.0 - ca.second)};
+  // Outside (or degenerate): the nearest point of the three edges, each a clamped 1-D fit.
+  auto clamp01 = [](double num, double den) { return den > 0.0 ? std::clamp(num / den, 0.0, 1.0) : 0.0; };
+  const double t_ab = clamp01(r1, g11);                       // a + t e1
+  const double t_ac = clamp01(r2, g22);                       // a + t e2
+  const double g_bc = g11 - 2.0 * g12 + g22;                  // |c − b|²
+  const double t_bc = clamp01((r2 - r1) - (g12 - g11), g_bc);  // b + t (c − b) = a + (1 − t) e1 + t e2
+  const double d_ab = dist2(t_ab, 0.0), d_ac = dist2(0.0, t_ac), d_bc = dist2(1.0 - t_bc, t_bc);
+  if (d_ab <= d_bc && d_ab <= d_ac) return {d_ab, Eigen::Vector3d(1.0 - t_ab, t_ab, 0.0)};
+  if (d_bc <= d_ac) return {d_bc, Eigen::Vector3d(0.0, 1.0 - t_bc, t_bc)};
+  return {d_ac, Eigen::Vector3d(1.0 - t_ac, 0.0, t_ac)};
 }
 
 }  // namespace
@@ -168,8 +172,8 @@ SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::MatrixXd& e
     out.vertex[static_cast<size_t>(q)] = v;
     double best_face = std::numeric_limits<double>::infinity();
     for (int f : faces_of[v]) {
-      const auto [d, w] = triangle_projection(embedding.row(mesh.F(f, 0)).transpose(), embedding.row(mesh.F(f, 1)).transpose(),
-                                              embedding.row(mesh.F(f, 2)).transpose(), x);
+      const auto [d, w] = triangle_projection(embedding.row(mesh.F(f, 0)), embedding.row(mesh.F(f, 1)),
+                                              embedding.row(mesh.F(f, 2)), x);
       if (d < best_face) {
         best_face = d;
         out.face[static_cast<size_t>(q)] = f;

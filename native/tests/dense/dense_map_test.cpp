@@ -4,6 +4,8 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <limits>
+#include <random>
 
 #include "helpers.h"
 #include "symcorr/core/exceptions.h"
@@ -120,6 +122,37 @@ TEST(SurfaceMap, ProjectionRecoversPointsInsideFaces) {
   const SurfaceMap map = project_to_surface(m, embedding, query, start);
   for (int q = 0; q < nq; ++q) {
     EXPECT_LT((point_of(m, map, q) - query.row(q)).norm(), 1e-9) << q;
+  }
+}
+
+TEST(SurfaceMap, ProjectionOntoOneTriangleIsTheClosestPoint) {
+  // One triangle, queries all around it (inside, beyond each edge, beyond each corner, off the
+  // plane): the image must be the triangle's closest point, checked against a fine grid of it.
+  TriangleMesh tri;
+  tri.V.resize(3, 3);
+  tri.V << 0, 0, 0, 1, 0, 0, 0.3, 0.8, 0;
+  tri.F.resize(1, 3);
+  tri.F << 0, 1, 2;
+  const Eigen::MatrixXd embedding = tri.V;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> uni(-0.8, 1.8);
+  const int nq = 200;
+  Eigen::MatrixXd query(nq, 3);
+  for (int q = 0; q < nq; ++q) query.row(q) << uni(rng), uni(rng), 0.5 * uni(rng);
+  const SurfaceMap map = project_to_surface(tri, embedding, query, std::vector<int>(nq, 0), 1);
+  for (int q = 0; q < nq; ++q) {
+    ASSERT_EQ(map.face[q], 0);
+    const Eigen::RowVector3d got = point_of(tri, map, q);
+    double best = std::numeric_limits<double>::infinity();
+    for (int i = 0; i <= 200; ++i)
+      for (int j = 0; i + j <= 200; ++j) {
+        const Eigen::RowVector3d p = tri.V.row(0) + (i / 200.0) * (tri.V.row(1) - tri.V.row(0)) +
+                                     (j / 200.0) * (tri.V.row(2) - tri.V.row(0));
+        best = std::min(best, (p - query.row(q)).norm());
+      }
+    EXPECT_LE((got - query.row(q)).norm(), best + 1e-9) << q;
+    EXPECT_GE(map.barycentric.row(q).minCoeff(), 0.0);
+    EXPECT_NEAR(map.barycentric.row(q).sum(), 1.0, 1e-12);
   }
 }
 
