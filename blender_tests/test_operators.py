@@ -189,6 +189,17 @@ def test_show_structure_draws_and_toggles(addon):
     assert not feats.hide_viewport
 
 
+def group_weights(obj, name):
+    """Per-vertex weights of the vertex group ``name`` of ``obj`` (0 where a vertex is not in it)."""
+    out = np.zeros(len(obj.data.vertices))
+    gi = obj.vertex_groups[name].index
+    for v in obj.data.vertices:
+        for e in v.groups:
+            if e.group == gi:
+                out[v.index] = e.weight
+    return out
+
+
 def _match_pair(translate=True):
     import bpy
 
@@ -549,12 +560,7 @@ def test_weights_and_uvs_are_interpolated_across_resolutions(addon):
     select([a, b], b)
     assert op("transfer")() == {"FINISHED"}
     assert "surface map" in bpy.context.scene.symcorr.last_message
-    got = np.zeros(len(VB))
-    gi = b.vertex_groups["height"].index
-    for v in b.data.vertices:
-        for e in v.groups:
-            if e.group == gi:
-                got[v.index] = e.weight
+    got = group_weights(b, "height")
     truth = np.clip((VB[:, 2] - lo) / (hi - lo), 0.0, 1.0)
     assert np.median(np.abs(got - truth)) < 0.02
     assert len(np.unique(np.round(got, 4))) > 0.5 * len(VB)  # smooth, not a few blocks
@@ -601,12 +607,7 @@ def test_weights_transfer_between_two_poses_and_back(addon):
         g.add([i], float(w), 'REPLACE')
     select([a, b], b)
     assert op("transfer")() == {"FINISHED"}
-    got = np.zeros(len(V))
-    gi = b.vertex_groups["grade"].index
-    for v in b.data.vertices:
-        for e in v.groups:
-            if e.group == gi:
-                got[v.index] = e.weight
+    got = group_weights(b, "grade")
     err = np.abs(got - truth)
     assert np.median(err) < 0.02 and np.percentile(err, 95) < 0.08, (np.median(err), np.percentile(err, 95))
     # Back: a group made on the posed target lands on the source's same vertices.
@@ -615,12 +616,7 @@ def test_weights_transfer_between_two_poses_and_back(addon):
         h.add([i], float(1.0 - w), 'REPLACE')
     assert op("transfer")(reverse=True) == {"FINISHED"}
     assert "B → A" in bpy.context.scene.symcorr.last_message
-    back = np.zeros(len(V))
-    hi = a.vertex_groups["back"].index
-    for v in a.data.vertices:
-        for e in v.groups:
-            if e.group == hi:
-                back[v.index] = e.weight
+    back = group_weights(a, "back")
     err = np.abs(back - (1.0 - truth))
     assert np.median(err) < 0.02 and np.percentile(err, 95) < 0.08, (np.median(err), np.percentile(err, 95))
 

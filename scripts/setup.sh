@@ -45,33 +45,31 @@ cmake --build build -j "$JOBS" 2>&1 | tee -a build.log | grep -E "error|warning:
 test "${PIPESTATUS[0]}" -eq 0 || { echo "[setup] build failed, see build.log"; exit 1; }
 echo "[setup] built: build/bin/symcorr, build/python/symcorr"
 
-# Blender as a Python module (current LTS, pinned) in a virtual environment, for testing the add-on
-# on today's Blender next to Debian's 3.4. Reinstalled when the requirements change.
-if [ "${SYMCORR_SKIP_BPY:-0}" != "1" ]; then
-  VENV=build/venv-bpy
-  if ! cmp -s scripts/requirements-bpy.txt "$VENV/requirements.txt" 2>/dev/null; then
-    echo "[setup] bpy virtual environment: $VENV (scripts/requirements-bpy.txt)"
-    rm -rf "$VENV"
-    /usr/bin/python3 -m venv "$VENV"
-    "$VENV/bin/pip" install -q --no-deps -r scripts/requirements-bpy.txt 2>&1 | grep -v "^WARNING: Location" || true
-    "$VENV/bin/python" -c "import bpy" || { echo "[setup] bpy did not install"; exit 1; }
-    cp scripts/requirements-bpy.txt "$VENV/requirements.txt"
+# make_venv DIR REQUIREMENTS CHECK: a virtual environment of Debian's Python 3.11 with the pinned
+# closure REQUIREMENTS (installed with --no-deps), remade when the requirements change; CHECK is a
+# Python statement that must run in it.
+make_venv() {
+  local venv="$1" reqs="$2" check="$3"
+  if ! cmp -s "$reqs" "$venv/requirements.txt" 2>/dev/null; then
+    echo "[setup] virtual environment: $venv ($reqs)"
+    rm -rf "$venv"
+    /usr/bin/python3 -m venv "$venv"
+    "$venv/bin/pip" install -q --no-deps -r "$reqs" 2>&1 | grep -v "^WARNING: Location" || true
+    "$venv/bin/python" -c "$check" || { echo "[setup] $reqs did not install"; exit 1; }
+    cp "$reqs" "$venv/requirements.txt"
   fi
-  echo "[setup] bpy $("$VENV/bin/python" -c 'import bpy; print(bpy.app.version_string)') in $VENV"
+}
+
+# Blender as a Python module (current LTS, pinned) in a virtual environment, for testing the add-on
+# on today's Blender next to Debian's 3.4.
+if [ "${SYMCORR_SKIP_BPY:-0}" != "1" ]; then
+  make_venv build/venv-bpy scripts/requirements-bpy.txt "import bpy"
+  echo "[setup] bpy $(build/venv-bpy/bin/python -c 'import bpy; print(bpy.app.version_string)') in build/venv-bpy"
 fi
 
 # The dense-map benchmark's reference (pyFM + ZoomOut), pinned, in its own virtual environment:
-# only `scripts/evaluate.py --dense-references` runs it, in a subprocess. Reinstalled when the
-# requirements change.
+# only `scripts/evaluate.py --dense-references` runs it, in a subprocess.
 if [ "${SYMCORR_SKIP_BENCH:-0}" != "1" ]; then
-  VENV=build/venv-bench
-  if ! cmp -s scripts/requirements-bench.txt "$VENV/requirements.txt" 2>/dev/null; then
-    echo "[setup] benchmark references: $VENV (scripts/requirements-bench.txt)"
-    rm -rf "$VENV"
-    /usr/bin/python3 -m venv "$VENV"
-    "$VENV/bin/pip" install -q --no-deps -r scripts/requirements-bench.txt 2>&1 | grep -v "^WARNING: Location" || true
-    "$VENV/bin/python" -c "import pyFM" || { echo "[setup] pyFM did not install"; exit 1; }
-    cp scripts/requirements-bench.txt "$VENV/requirements.txt"
-  fi
-  echo "[setup] pyFM $("$VENV/bin/python" -c 'import pyFM; from importlib.metadata import version; print(version("pyfmaps"))' 2>/dev/null) in $VENV"
+  make_venv build/venv-bench scripts/requirements-bench.txt "import pyFM"
+  echo "[setup] pyFM $(build/venv-bench/bin/python -c 'from importlib.metadata import version; print(version("pyfmaps"))') in build/venv-bench"
 fi

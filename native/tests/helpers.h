@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "symcorr/core/mesh.h"
+#include "symcorr/shapes/procedural.h"
 
 namespace symcorr::test {
 
@@ -82,6 +83,14 @@ std::pair<int, int> same_side_counts(const TriangleMesh& m, ImageX image_x, doub
     }
   }
   return {same, counted};
+}
+
+/// Generated-shape options at a coarse voxel size (0.035: a humanoid of ~2k vertices), for tests
+/// that need many shapes or many maps.
+inline ShapeOptions coarse_shape() {
+  ShapeOptions o;
+  o.voxel_size = 0.035;
+  return o;
 }
 
 }  // namespace symcorr::test

@@ -16,12 +16,6 @@
 namespace symcorr {
 namespace {
 
-ShapeOptions coarse() {
-  ShapeOptions o;
-  o.voxel_size = 0.035;
-  return o;
-}
-
 /// A surface point of `mesh` as a position.
 Eigen::RowVector3d point_of(const TriangleMesh& mesh, const SurfaceMap& map, int q) {
   const int f = map.face[q];
@@ -37,8 +31,8 @@ std::vector<int> spread(const TriangleMesh& m, int k) {
 TEST(DenseMap, RefinesTheLandmarkMapAcrossResolutions) {
   // The same body contoured at two resolutions, the finer one turned in space: the truth for a
   // vertex of the coarse mesh is its own (turned) position, which lies on the fine surface.
-  const TriangleMesh a = make_humanoid(coarse());
-  ShapeOptions fine = coarse();
+  const TriangleMesh a = make_humanoid(test::coarse_shape());
+  ShapeOptions fine = test::coarse_shape();
   fine.voxel_size = 0.025;
   TriangleMesh b = make_humanoid(fine);
   const Eigen::Matrix3d R = Eigen::AngleAxisd(1.1, Eigen::Vector3d(0.3, -1.0, 0.5).normalized()).toRotationMatrix();
@@ -77,7 +71,7 @@ TEST(DenseMap, RefinesTheLandmarkMapAcrossResolutions) {
 TEST(DenseMap, KeepsTheMirrorSideOfItsLandmarks) {
   // Landmarks paired with their mirror images (x -> -x): the refined map must stay mirrored,
   // never trade the side the correspondence decided for the (equally good) unmirrored map.
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   std::vector<std::pair<int, int>> pairs;
   for (int v : spread(m, 8)) pairs.push_back({v, test::mirror_vertex(m, v)});
   DenseMapOptions o;
@@ -91,7 +85,7 @@ TEST(DenseMap, KeepsTheMirrorSideOfItsLandmarks) {
 }
 
 TEST(DenseMap, BadInput) {
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   EXPECT_THROW(dense_map(m, m, {{0, 0}, {1, 1}}), InvalidInputError);
   DenseMapOptions o;
   o.basis_size = m.n_vertices();
@@ -107,7 +101,7 @@ TEST(DenseMap, BadInput) {
 TEST(SurfaceMap, ProjectionRecoversPointsInsideFaces) {
   // With the vertex positions as the embedding, a point inside a face projects onto that face
   // with its own barycentric weights, from any start vertex on the same body part.
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   const int nq = 50;
   Eigen::MatrixXd query(nq, 3);
   std::vector<int> faces(nq), start(nq);
@@ -157,7 +151,7 @@ TEST(SurfaceMap, ProjectionOntoOneTriangleIsTheClosestPoint) {
 }
 
 TEST(SurfaceMap, ProjectionDoesNotDependOnTheThreadCount) {
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   const Eigen::MatrixXd embedding = m.V;
   Eigen::MatrixXd query = m.V;
   query.col(0).array() += 0.01;  // off the surface a little
@@ -173,7 +167,7 @@ TEST(SurfaceMap, ProjectionDoesNotDependOnTheThreadCount) {
 }
 
 TEST(DenseMap, SameInputSameMap) {
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   std::vector<std::pair<int, int>> pairs;
   for (int v : spread(m, 6)) pairs.push_back({v, v});
   DenseMapOptions o;
@@ -186,7 +180,7 @@ TEST(DenseMap, SameInputSameMap) {
 }
 
 TEST(SurfaceMap, FarthestPointSamplesDoNotDependOnPlacement) {
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   TriangleMesh moved = m;
   const Eigen::Matrix3d R = Eigen::AngleAxisd(0.4, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   for (int v = 0; v < m.n_vertices(); ++v) moved.V.row(v) = (3.0 * R * m.V.row(v).transpose()).transpose() + Eigen::RowVector3d(5, -2, 1);

@@ -9,12 +9,6 @@
 namespace symcorr {
 namespace {
 
-ShapeOptions coarse() {
-  ShapeOptions o;
-  o.voxel_size = 0.035;
-  return o;
-}
-
 /// Vertices nearest to a few well-spread points (feet, head, hands) as landmarks.
 std::vector<int> spread_vertices(const TriangleMesh& m, int k) {
   std::vector<int> picked = {0};
@@ -29,7 +23,7 @@ std::vector<int> spread_vertices(const TriangleMesh& m, int k) {
 }
 
 TEST(LandmarkMap, IdenticalMeshesMapVerticesToThemselves) {
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   std::vector<std::pair<int, int>> pairs;
   for (int v : spread_vertices(m, 8)) pairs.push_back({v, v});
   const LandmarkMap map = landmark_vertex_map(m, m, pairs);
@@ -46,7 +40,7 @@ TEST(LandmarkMap, IdenticalMeshesMapVerticesToThemselves) {
 
 TEST(LandmarkMap, MirroredLandmarksMapLeftToRight) {
   // Landmarks paired with their mirror images (x -> -x): every vertex must land on the mirror side.
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   const std::vector<int> lm = spread_vertices(m, 8);
   std::vector<std::pair<int, int>> pairs;
   for (int v : lm) pairs.push_back({test::mirror_vertex(m, v), v});
@@ -58,8 +52,8 @@ TEST(LandmarkMap, MirroredLandmarksMapLeftToRight) {
 }
 
 TEST(LandmarkMap, BothDirectionsEqualTheTwoSingleMaps) {
-  const TriangleMesh a = make_humanoid(coarse());
-  ShapeOptions finer = coarse();
+  const TriangleMesh a = make_humanoid(test::coarse_shape());
+  ShapeOptions finer = test::coarse_shape();
   finer.voxel_size = 0.03;
   const TriangleMesh b = make_humanoid(finer);
   std::vector<std::pair<int, int>> pairs, reversed;
@@ -76,7 +70,7 @@ TEST(LandmarkMap, BothDirectionsEqualTheTwoSingleMaps) {
 }
 
 TEST(LandmarkMap, BadInput) {
-  const TriangleMesh m = make_humanoid(coarse());
+  const TriangleMesh m = make_humanoid(test::coarse_shape());
   EXPECT_THROW(landmark_vertex_map(m, m, {{0, 0}, {1, 1}}), InvalidInputError);
   EXPECT_THROW(landmark_vertex_map(m, m, {{0, 0}, {1, 1}, {2, static_cast<int>(m.V.rows())}}), InvalidInputError);
   EXPECT_THROW(landmark_vertex_map(m, m, {{0, 0}, {0, 0}, {0, 0}}), InvalidInputError);  // duplicates dropped
