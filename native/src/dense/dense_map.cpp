@@ -106,8 +106,10 @@ DenseMap dense_map(const TriangleMesh& source, const DenseShape& s, const Triang
   // 3. Every full vertex onto the other full surface: source vertices through Cᵀ, target
   // vertices as they are; each search starts at the image of the vertex's nearest sample.
   ScopedStageTimer projection_timer(out.timings, "projection");
+  // Memory: the embeddings are #V × K doubles per shape (0.8 kB a vertex at K = 100); the target's
+  // is its basis itself, not a copy.
   const Eigen::MatrixXd Es = s.mesh_basis.leftCols(K) * z.functional_map.transpose();
-  const Eigen::MatrixXd Et = t.mesh_basis.leftCols(K);
+  const Eigen::Ref<const Eigen::MatrixXd> Et = t.mesh_basis.leftCols(K);
   const std::vector<int> near_s = nearest_sample(s.proxy, ss), near_t = nearest_sample(t.proxy, ts);
   std::vector<int> start_t(static_cast<size_t>(source.n_vertices()), -1), start_s(static_cast<size_t>(target.n_vertices()), -1);
   for (int v = 0; v < source.n_vertices(); ++v) {

@@ -128,7 +128,7 @@ std::pair<double, Eigen::Vector3d> triangle_projection(const Row& a, const Row& 
 
 }  // namespace
 
-SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::MatrixXd& embedding, const Eigen::MatrixXd& query,
+SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::Ref<const Eigen::MatrixXd>& embedding, const Eigen::Ref<const Eigen::MatrixXd>& query,
                               const std::vector<int>& start, int threads) {
   const int nv = mesh.n_vertices();
   if (embedding.rows() != nv) throw InvalidInputError("project to surface: the embedding needs one row per vertex");

@@ -197,3 +197,77 @@ TEST(SurfaceMap, FarthestPointSamplesDoNotDependOnPlacement) {
 
 }  // namespace
 }  // namespace symcorr
+
+namespace symcorr {
+namespace {
+
+/// Landmark pairs of a mesh with itself: a few spread vertices.
+std::vector<std::pair<int, int>> self_pairs(const TriangleMesh& m, int k) {
+  std::vector<std::pair<int, int>> pairs;
+  for (int v : farthest_point_samples(m, k)) pairs.push_back({v, v});
+  return pairs;
+}
+
+DenseMapOptions small_map() {
+  DenseMapOptions o;
+  o.basis_size = 30;
+  o.samples = 300;
+  return o;
+}
+
+TEST(DenseMapInput, OpenMultiComponentAndDegenerateMeshesGiveAMapOrAClearError) {
+  // Two bodies in one mesh, one of them with holes, plus degenerate faces and an unused vertex.
+  const TriangleMesh body = make_humanoid(test::coarse_shape());
+  TriangleMesh other = make_quadruped(test::coarse_shape());
+  other.V.col(0).array() += 3.0;
+  other = remove_faces(other, [](int f) { return f % 97 == 0; });
+  TriangleMesh m = merge_meshes({body, other});
+  const int nv = m.n_vertices();
+  m.V.conservativeResize(nv + 1, 3);
+  m.V.row(nv) << 10, 10, 10;  // referenced by no face
+  m.F.conservativeResize(m.n_faces() + 2, 3);
+  m.F.row(m.n_faces() - 2) << 0, 0, 1;  // repeated index
+  m.F.row(m.n_faces() - 1) << 2, 3, 2;
+  const DenseMap map = dense_map(m, m, self_pairs(body, 6), small_map());
+  ASSERT_EQ(static_cast<int>(map.to_target.face.size()), m.n_vertices());
+  int mapped = 0;
+  for (int v = 0; v < body.n_vertices(); ++v) mapped += map.to_target.face[v] >= 0;
+  EXPECT_GT(mapped, 0.99 * body.n_vertices());
+  EXPECT_EQ(map.to_target.face[nv], -1);  // the unused vertex has no image
+}
+
+TEST(DenseMapInput, NonManifoldMeshIsItsOwnProxy) {
+  // Two bodies glued at one vertex (a non-manifold vertex): the decimation refuses it, so the
+  // mesh is used as it is, even above the proxy size.
+  TriangleMesh a = make_humanoid(test::coarse_shape()), b = a;
+  b.V.col(0).array() += 2.0;
+  TriangleMesh m = merge_meshes({a, b});
+  const int shift = a.n_vertices();
+  for (int f = 0; f < b.n_faces(); ++f)
+    for (int k = 0; k < 3; ++k)
+      if (m.F(a.n_faces() + f, k) == shift) m.F(a.n_faces() + f, k) = 0;  // b's vertex 0 is a's vertex 0
+  DenseShapeOptions o;
+  o.basis_size = 30;
+  o.proxy_vertices = 500;
+  const DenseShape s = prepare_dense_shape(m, o);
+  EXPECT_FALSE(s.decimated);
+  EXPECT_EQ(s.proxy.n_vertices(), m.n_vertices());
+}
+
+TEST(DenseMapInput, BadMeshesAreClearErrors) {
+  TriangleMesh nan = make_humanoid(test::coarse_shape());
+  nan.V(5, 2) = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(dense_map(nan, nan, self_pairs(make_humanoid(test::coarse_shape()), 4), small_map()), InvalidInputError);
+  TriangleMesh tiny;
+  tiny.V.resize(4, 3);
+  tiny.V << 0, 0, 0, 1, 0, 0, 0, 1, 0, 0, 0, 1;
+  tiny.F.resize(4, 3);
+  tiny.F << 0, 2, 1, 0, 1, 3, 0, 3, 2, 1, 2, 3;
+  EXPECT_THROW(dense_map(tiny, tiny, {{0, 0}, {1, 1}, {2, 2}}, small_map()), InvalidInputError);  // 4 vertices < basis
+  TriangleMesh flat = make_humanoid(test::coarse_shape());
+  flat.V.setZero();
+  EXPECT_THROW(dense_map(flat, flat, {{0, 0}, {1, 1}, {2, 2}}, small_map()), InvalidInputError);
+}
+
+}  // namespace
+}  // namespace symcorr

@@ -37,7 +37,7 @@ std::vector<int> nearest_sample(const TriangleMesh& mesh, const std::vector<int>
 /// onto the faces around that vertex (least squares over the triangle) and keeps the nearest.
 /// A start of -1 gives -1 (no image). The queries are split over `threads` threads (0 = the
 /// hardware's concurrency); the result does not depend on the split.
-SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::MatrixXd& embedding,
-                              const Eigen::MatrixXd& query, const std::vector<int>& start, int threads = 0);
+SurfaceMap project_to_surface(const TriangleMesh& mesh, const Eigen::Ref<const Eigen::MatrixXd>& embedding,
+                              const Eigen::Ref<const Eigen::MatrixXd>& query, const std::vector<int>& start, int threads = 0);
 
 }  // namespace symcorr
