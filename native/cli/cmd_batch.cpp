@@ -16,6 +16,7 @@
 #include "symcorr/core/exceptions.h"
 #include "symcorr/io/atomic_file.h"
 #include "symcorr/io/match_json.h"
+#include "symcorr/pipeline/dense_result.h"
 
 namespace symcorr::cli {
 namespace fs = std::filesystem;
@@ -46,6 +47,9 @@ const char* kHelp =
     "      --mode thesis|electors   method (default thesis)\n"
     "      --no-partial, --no-orientation, --no-symmetry, --no-diagnosis, --disable TEST[,TEST],\n"
     "      --max-tree-nodes N       as for symcorr match\n"
+    "      --dense                  also write each pair's dense surface map (\"vertex_map\", as\n"
+    "                               symcorr match --dense); each mesh's dense shape is made once\n"
+    "                               while it stays among the last four used\n"
     "  -v, --verbose                progress of each preparation on stderr\n"
     "  -h, --help                   this help\n"
     "\n"
@@ -128,7 +132,8 @@ std::string tsv_field(std::string s) {
 int cmd_batch(int argc, char** argv) {
   return run_guarded("batch", [&]() -> int {
     Args args(argc, argv, 2, joined({"--cache", "--out", "--pairs"}, match_option_values()),
-              joined({"-h", "--help", "-v", "--verbose", "--one-vs-all", "--all-pairs"}, match_option_flags()));
+              joined({"-h", "--help", "-v", "--verbose", "--one-vs-all", "--all-pairs", "--dense"},
+                     match_option_flags()));
     if (args.has("-h") || args.has("--help")) {
       std::cout << kHelp;
       return kOk;
@@ -174,6 +179,17 @@ int cmd_batch(int argc, char** argv) {
       return s;
     };
 
+    const bool dense = args.has("--dense");
+    std::deque<std::pair<std::string, std::shared_ptr<const DenseShape>>> recent_dense;
+    auto dense_shape = [&](const std::string& path, const PreparedShape& S) -> std::shared_ptr<const DenseShape> {
+      for (const auto& [p, d] : recent_dense)
+        if (p == path) return d;
+      auto d = std::make_shared<const DenseShape>(prepare_dense_shape(S.mesh));
+      recent_dense.emplace_back(path, d);
+      if (recent_dense.size() > 4) recent_dense.pop_front();
+      return d;
+    };
+
     std::ostringstream summary;
     summary << "source\ttarget\tresult\tstatus\tmatches\tseconds\terror\n";
     auto write_summary = [&]() {
@@ -194,8 +210,20 @@ int cmd_batch(int argc, char** argv) {
         try {
           const auto P = shape(job.source);
           const auto Q = shape(job.target);
-          const MatchResult r = match_prepared(*P, *Q, opt);
-          write_match_json(job.result, match_to_json(*P, *Q, r, job.source, job.target, mode_name));
+          MatchResult r = match_prepared(*P, *Q, opt);
+          std::unique_ptr<DenseMap> map;
+          std::string unavailable;
+          if (dense) {
+            if (match_landmarks(*P, *Q, r).size() < 3) {
+              unavailable = "no dense map: it needs at least three matched features with distinct surface vertices";
+            } else {
+              map = std::make_unique<DenseMap>(dense_map_of_match(*P, *dense_shape(job.source, *P), *Q,
+                                                                  *dense_shape(job.target, *Q), r));
+              r.timings.merge(map->timings, "dense_");
+            }
+          }
+          write_match_json(job.result,
+                           match_to_json(*P, *Q, r, job.source, job.target, mode_name, 1, map.get(), unavailable));
           n_matches = static_cast<int>(r.matches.size());
           ++matched;
         } catch (...) {

@@ -202,3 +202,18 @@ def test_two_batches_sharing_one_cache(cli, library, symcorr, tmp_path):
         warnings.simplefilter("error")  # every entry valid
         for mesh in library:
             assert "cache_read" in symcorr.prepare(mesh, cache=cache).timings_ms
+
+
+def test_cli_batch_dense_writes_each_pairs_vertex_map(cli, library, tmp_path):
+    out = tmp_path / "out"
+    r = run([cli, "batch", "--cache", str(tmp_path / "cache"), "--out", str(out), "--one-vs-all", library[0],
+             library[4], library[3], "--dense"])
+    assert r.returncode == 0, r.stderr
+    results = {os.path.basename(p): json.load(open(p)) for p in glob.glob(str(out / "*.json"))}
+    moved = results["quadruped--quadruped_moved.json"]  # same shape: a full map, onto the same places
+    assert len(moved["vertex_map"]) == moved["source"]["vertex_count"]
+    assert all(row is not None and len(row) == 4 for row in moved["vertex_map"])
+    assert "projection" in moved["dense_timings_ms"]
+    torus = results["quadruped--torus.json"]  # no common structure: no map, and the message says why
+    if len(torus["matches"]) < 3:
+        assert torus["vertex_map"] is None and any("no dense map" in m for m in torus["messages"])

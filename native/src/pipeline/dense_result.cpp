@@ -35,13 +35,28 @@ std::vector<bool> matched_region(const PreparedShape& S, const MatchResult& r, b
   return region;
 }
 
-DenseMap dense_map_of_match(const PreparedShape& P, const PreparedShape& Q, const MatchResult& r,
-                            const DenseMapOptions& options) {
-  const std::vector<std::pair<int, int>> pairs = match_landmarks(P, Q, r);
+namespace {
+
+std::vector<std::pair<int, int>> checked_landmarks(const PreparedShape& P, const PreparedShape& Q, const MatchResult& r) {
+  std::vector<std::pair<int, int>> pairs = match_landmarks(P, Q, r);
   if (pairs.size() < 3)
     throw InvalidInputError("a dense map needs at least three matched features with distinct surface vertices (the match has " +
                             std::to_string(pairs.size()) + ")");
-  return dense_map(P.mesh, Q.mesh, pairs, options, matched_region(P, r, true), matched_region(Q, r, false));
+  return pairs;
+}
+
+}  // namespace
+
+DenseMap dense_map_of_match(const PreparedShape& P, const PreparedShape& Q, const MatchResult& r,
+                            const DenseMapOptions& options) {
+  return dense_map(P.mesh, Q.mesh, checked_landmarks(P, Q, r), options, matched_region(P, r, true),
+                   matched_region(Q, r, false));
+}
+
+DenseMap dense_map_of_match(const PreparedShape& P, const DenseShape& S, const PreparedShape& Q, const DenseShape& T,
+                            const MatchResult& r, const DenseMapOptions& options) {
+  return dense_map(P.mesh, S, Q.mesh, T, checked_landmarks(P, Q, r), options, matched_region(P, r, true),
+                   matched_region(Q, r, false));
 }
 
 }  // namespace symcorr

@@ -29,4 +29,10 @@ std::vector<bool> matched_region(const PreparedShape& shape, const MatchResult& 
 DenseMap dense_map_of_match(const PreparedShape& source, const PreparedShape& target, const MatchResult& result,
                             const DenseMapOptions& options = {});
 
+/// \brief `dense_map_of_match` with the two meshes' dense shapes already prepared
+/// (`prepare_dense_shape` of `source.mesh` and `target.mesh`), e.g. kept across a batch.
+DenseMap dense_map_of_match(const PreparedShape& source, const DenseShape& source_dense, const PreparedShape& target,
+                            const DenseShape& target_dense, const MatchResult& result,
+                            const DenseMapOptions& options = {});
+
 }  // namespace symcorr
