@@ -8,9 +8,9 @@
 #include <limits>
 #include <mutex>
 #include <sstream>
-#include <thread>
 
 #include "symcorr/core/exceptions.h"
+#include "symcorr/core/parallel.h"
 #include "symcorr/core/topology.h"
 #include "symcorr/core/validate_mesh.h"
 
@@ -449,10 +449,6 @@ Eigen::MatrixXd HeatMethodSolver::distances(const std::vector<int>& sources) con
   Eigen::MatrixXd out(nv_, k);
   if (k == 0) return out;
 
-  int threads = opts_.num_threads;
-  if (threads == 0) threads = std::max(1u, std::thread::hardware_concurrency());
-  threads = std::min(threads, k);
-
   // Each worker solves a contiguous range of columns in blocks of kBlockColumns.
   auto work = [&](int begin, int end) {
     std::vector<std::vector<int>> groups;
@@ -465,27 +461,9 @@ Eigen::MatrixXd HeatMethodSolver::distances(const std::vector<int>& sources) con
       retry_broken(groups, broken, out.middleCols(b, e - b));
     }
   };
-  if (threads <= 1) {
-    work(0, k);
-    return out;
-  }
-  std::vector<std::exception_ptr> errors(threads);
-  std::vector<std::thread> pool;
-  pool.reserve(threads);
-  for (int t = 0; t < threads; ++t) {
-    const int begin = static_cast<int>(static_cast<long long>(k) * t / threads);
-    const int end = static_cast<int>(static_cast<long long>(k) * (t + 1) / threads);
-    pool.emplace_back([&, t, begin, end] {
-      try {
-        work(begin, end);
-      } catch (...) {
-        errors[t] = std::current_exception();
-      }
-    });
-  }
-  for (auto& th : pool) th.join();
-  for (auto& e : errors)
-    if (e) std::rethrow_exception(e);
+  // Ranges of columns over num_threads threads (0 = the hardware's concurrency, at most one per column).
+  parallel_ranges(k, opts_.num_threads,
+                  [&](long long begin, long long end) { work(static_cast<int>(begin), static_cast<int>(end)); });
   return out;
 }
 
